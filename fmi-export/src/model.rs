@@ -1,0 +1,35 @@
+//! The trait a model implements to be exported as an FMU.
+
+use model_description::Interface;
+use serde::{de::DeserializeOwned, Serialize};
+
+/// Messages a model wants logged under the `logEvents` category.
+#[derive(Debug, Default)]
+pub struct Events(pub(crate) Vec<String>);
+
+impl Events {
+    pub fn event(&mut self, message: impl Into<String>) {
+        self.0.push(message.into());
+    }
+}
+
+/// A model that the FMI layer can export.
+///
+/// The variable table ([`Interface::VARIABLES`]) serves every get and set;
+/// `Default` is the start; `Clone` and serde give FMU state save/restore, so
+/// everything that evolves must live in the struct.
+pub trait FmuModel: Interface + Clone + Serialize + DeserializeOwned {
+    /// Called by `fmi2ExitInitializationMode`: check the parameters (the
+    /// error names the one at fault) and set up the initial state.
+    fn exit_initialization(&mut self, start_time: f64) -> Result<(), String>;
+
+    /// Bring outputs up to date with the inputs set at time `t` (direct
+    /// feedthrough). Called before a get when an input changed.
+    fn update_outputs(&mut self, _t: f64) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Advance the model from `t` to `t + h`. On error the model should
+    /// keep its last consistent state.
+    fn do_step(&mut self, t: f64, h: f64, events: &mut Events) -> Result<(), String>;
+}

@@ -1,0 +1,74 @@
+//! Plant parameters with the defaults of Appendix A.
+
+use crate::Vector6;
+use serde::{Deserialize, Serialize};
+
+/// DOF labels in the order X, Y, Z, K, M, N (surge, sway, heave, roll,
+/// pitch, yaw), used in parameter names such as `m_x` or `d_lin_N`.
+pub const DOF: [&str; 6] = ["x", "y", "z", "K", "M", "N"];
+
+/// Everything that defines the real vehicle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PlantParams {
+    /// M = diag{49.5, 104.0, 104.0, 0.8, 18.9, 18.9} (kg, kg·m²), rigid body
+    /// plus added mass.
+    pub mass: Vector6,
+    /// Linear damping D = diag{0.09, 0.19, 0.19, 0.0, 0.8, 0.7}.
+    pub d_lin: Vector6,
+    /// Quadratic damping D_d(ν) = diag{5.92, 2.58, 2.58, 0, 11.0, 10.0}·|ν|.
+    pub d_quad: Vector6,
+    /// Weight minus buoyancy W − B (N); −1 N: the vehicle is 1 N buoyant.
+    pub w_minus_b: f64,
+    /// Initial pose η₀ (NED m, rad): (0, 0, 5, 0, 0, 0).
+    pub eta0: Vector6,
+    /// Initial velocity ν₀ (m/s, rad/s): 0.
+    pub nu0: Vector6,
+    /// Largest RK4 internal step h_max (s).
+    pub h_max: f64,
+}
+
+impl Default for PlantParams {
+    fn default() -> Self {
+        PlantParams {
+            mass: Vector6::new(49.5, 104.0, 104.0, 0.8, 18.9, 18.9),
+            d_lin: Vector6::new(0.09, 0.19, 0.19, 0.0, 0.8, 0.7),
+            d_quad: Vector6::new(5.92, 2.58, 2.58, 0.0, 11.0, 10.0),
+            w_minus_b: -1.0,
+            eta0: Vector6::new(0.0, 0.0, 5.0, 0.0, 0.0, 0.0),
+            nu0: Vector6::zeros(),
+            h_max: 0.01,
+        }
+    }
+}
+
+impl PlantParams {
+    /// Refuse parameters the equations cannot use; the error names the
+    /// parameter as the FMU does (`m_x`, `d_lin_N`, `h_max`, ...).
+    pub fn validate(&self) -> Result<(), String> {
+        for i in 0..6 {
+            let checks = [
+                ("m", self.mass[i], self.mass[i] > 0.0, "must be > 0"),
+                ("d_lin", self.d_lin[i], self.d_lin[i] >= 0.0, "must be >= 0"),
+                ("d_quad", self.d_quad[i], self.d_quad[i] >= 0.0, "must be >= 0"),
+            ];
+            for (prefix, value, ok, rule) in checks {
+                if !(ok && value.is_finite()) {
+                    return Err(format!("parameter {prefix}_{} = {value} {rule}", DOF[i]));
+                }
+            }
+        }
+        if !(self.h_max > 0.0 && self.h_max.is_finite()) {
+            return Err(format!("parameter h_max = {} must be > 0", self.h_max));
+        }
+        if !self.w_minus_b.is_finite() {
+            return Err(format!("parameter W_minus_B = {} must be finite", self.w_minus_b));
+        }
+        if self.eta0[4].cos().abs() < crate::kinematics::MIN_COS_PITCH {
+            return Err(format!("parameter theta0 = {} is at ±90°, where T(Θ) is singular", self.eta0[4]));
+        }
+        if let Some(i) = (0..6).find(|&i| !self.eta0[i].is_finite() || !self.nu0[i].is_finite()) {
+            return Err(format!("initial state component {i} is not finite"));
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,115 @@
+//! The vehicle's state and its fixed-step RK4 integration.
+
+use crate::dynamics::nu_dot;
+use crate::kinematics::eta_dot;
+use crate::{PlantParams, Vector3, Vector6};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// Why a step could not be taken. The state is left as it was.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PlantError {
+    /// θ reached ±90°, where T(Θ) is singular.
+    PitchSingular { theta: f64 },
+    /// The state stopped being finite.
+    NonFinite,
+    /// H is not a finite positive number.
+    BadStep { h: f64 },
+}
+
+impl fmt::Display for PlantError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PlantError::PitchSingular { theta } => write!(
+                f,
+                "pitch reached θ = {:.6}° (±90°), where the Euler-angle kinematics T(Θ) is singular",
+                theta.to_degrees()
+            ),
+            PlantError::NonFinite => write!(f, "the state is no longer finite (commands or parameters too large)"),
+            PlantError::BadStep { h } => write!(f, "step size {h} s must be finite and > 0"),
+        }
+    }
+}
+
+impl std::error::Error for PlantError {}
+
+/// η and ν stacked: the 12 states RK4 integrates.
+type State = nalgebra::SVector<f64, 12>;
+
+/// The Gannet AUV: parameters and state (η, ν).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    pub params: PlantParams,
+    /// η = [x y z φ θ ψ], NED metres and radians (ψ is not wrapped).
+    pub eta: Vector6,
+    /// ν = [u v w p q r], body frame.
+    pub nu: Vector6,
+}
+
+impl Default for Plant {
+    fn default() -> Self {
+        Plant::new(PlantParams::default())
+    }
+}
+
+impl Plant {
+    /// A plant at its initial state η₀, ν₀.
+    pub fn new(params: PlantParams) -> Self {
+        let (eta, nu) = (params.eta0, params.nu0);
+        Plant { params, eta, nu }
+    }
+
+    /// Return to η₀, ν₀ of the current parameters.
+    pub fn reset_state(&mut self) {
+        self.eta = self.params.eta0;
+        self.nu = self.params.nu0;
+    }
+
+    fn derivative(&self, x: &State, tau: &Vector6, current: &Vector3) -> Result<State, PlantError> {
+        let eta: Vector6 = x.fixed_rows::<6>(0).into();
+        let nu: Vector6 = x.fixed_rows::<6>(6).into();
+        let deta = eta_dot(&eta, &nu).ok_or(PlantError::PitchSingular { theta: eta[4] })?;
+        let dnu = nu_dot(&self.params, &eta, &nu, tau, current);
+        let mut dx = State::zeros();
+        dx.fixed_rows_mut::<6>(0).copy_from(&deta);
+        dx.fixed_rows_mut::<6>(6).copy_from(&dnu);
+        Ok(dx)
+    }
+
+    /// Number of RK4 steps for a communication step `h`:
+    /// ceil(H / h_max), with a 1e-9 relative allowance so that e.g.
+    /// H = 0.07, h_max = 0.01 gives 7 steps and not 8 from round-off.
+    pub fn substeps(&self, h: f64) -> usize {
+        ((h / self.params.h_max) * (1.0 - 1e-9)).ceil().max(1.0) as usize
+    }
+
+    /// Advance by a communication step `h` with τ and the current held
+    /// constant: classical RK4 with h_int = H / ceil(H / h_max). On error
+    /// the state is unchanged.
+    pub fn step(&mut self, h: f64, tau: &Vector6, current_ned: &Vector3) -> Result<(), PlantError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(PlantError::BadStep { h });
+        }
+        let n = self.substeps(h);
+        let dt = h / n as f64;
+        let mut x = State::zeros();
+        x.fixed_rows_mut::<6>(0).copy_from(&self.eta);
+        x.fixed_rows_mut::<6>(6).copy_from(&self.nu);
+        for _ in 0..n {
+            let k1 = self.derivative(&x, tau, current_ned)?;
+            let k2 = self.derivative(&(x + k1 * (dt / 2.0)), tau, current_ned)?;
+            let k3 = self.derivative(&(x + k2 * (dt / 2.0)), tau, current_ned)?;
+            let k4 = self.derivative(&(x + k3 * dt), tau, current_ned)?;
+            x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
+            if !x.iter().all(|v| v.is_finite()) {
+                return Err(PlantError::NonFinite);
+            }
+        }
+        if x[4].cos().abs() < crate::kinematics::MIN_COS_PITCH {
+            return Err(PlantError::PitchSingular { theta: x[4] });
+        }
+        self.eta = x.fixed_rows::<6>(0).into();
+        self.nu = x.fixed_rows::<6>(6).into();
+        Ok(())
+    }
+}

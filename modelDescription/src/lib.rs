@@ -1,0 +1,60 @@
+//! One source of truth for an FMU's interface.
+//!
+//! A model declares its variables once, as a `const` table of [`Variable`]s
+//! that carry both what the XML says (name, value reference, causality,
+//! variability, initial, unit, description, dependencies) and how the code
+//! reaches the value (a getter and an optional setter on the model struct).
+//! The FMI layer serves `fmi2Get*`/`fmi2Set*` from that table, and
+//! [`fmi2::model_description_xml`] writes `modelDescription.xml` from it, so
+//! the two can never disagree. Start values are read from the model's
+//! `Default`, through the same getters.
+//!
+//! This crate knows nothing of C, pointers or AUVs.
+
+pub mod fmi2;
+mod guid;
+mod table;
+pub mod units;
+mod variable;
+
+pub use guid::guid;
+pub use table::{check_table, TableError};
+pub use variable::{Access, Causality, Deps, Initial, Variability, Variable, VariableType};
+
+/// What an FMU says about itself besides its variables.
+#[derive(Debug, Clone, Copy)]
+pub struct ModelInfo {
+    /// `modelName`, e.g. "GannetPlant".
+    pub model_name: &'static str,
+    /// `modelIdentifier`: the shared library's file name without extension.
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    /// Version of the model (usually the crate version).
+    pub version: &'static str,
+    pub default_experiment: DefaultExperiment,
+}
+
+/// `DefaultExperiment` of the model description.
+#[derive(Debug, Clone, Copy)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+}
+
+/// Log categories that the FMI layer understands (`fmi2SetDebugLogging`).
+/// They live here because both the XML and the layer need them.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusError", "Errors: a call was refused or the model failed"),
+    ("logStatusWarning", "Warnings: a call succeeded but something is off"),
+    ("logEvents", "Model events such as a way-point switch"),
+    ("logCalls", "Every FMI call the instance receives (verbose)"),
+];
+
+/// Implemented by every model that is exported as an FMU: its identity and
+/// its variable table. `Default` gives the start values.
+pub trait Interface: Default + Sized + 'static {
+    const INFO: ModelInfo;
+    const VARIABLES: &'static [Variable<Self>];
+}

@@ -1,0 +1,42 @@
+//! SI units used by the variables, with their base-unit exponents
+//! (`UnitDefinitions/Unit/BaseUnit` of FMI 2.0).
+
+/// Exponents of the SI base units kg, m, s and of rad.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BaseUnit {
+    pub kg: i8,
+    pub m: i8,
+    pub s: i8,
+    pub rad: i8,
+}
+
+const fn b(kg: i8, m: i8, s: i8, rad: i8) -> BaseUnit {
+    BaseUnit { kg, m, s, rad }
+}
+
+/// Every unit a variable may name. Damping coefficients get the unit that
+/// makes `d·v` (linear) or `d·|v|·v` (quadratic) a force or moment.
+pub const UNITS: &[(&str, BaseUnit)] = &[
+    ("s", b(0, 0, 1, 0)),
+    ("1/s", b(0, 0, -1, 0)),
+    ("m", b(0, 1, 0, 0)),
+    ("m/s", b(0, 1, -1, 0)),
+    ("m/s2", b(0, 1, -2, 0)),
+    ("rad", b(0, 0, 0, 1)),
+    ("rad/s", b(0, 0, -1, 1)),
+    ("rad/s2", b(0, 0, -2, 1)),
+    ("kg", b(1, 0, 0, 0)),
+    ("kg.m2", b(1, 2, 0, 0)),
+    ("N", b(1, 1, -2, 0)),
+    ("N.m", b(1, 2, -2, 0)),
+    // linear damping, translation: N/(m/s)
+    ("kg/s", b(1, 0, -1, 0)),
+    // quadratic damping, translation: N/(m/s)^2
+    ("kg/m", b(1, -1, 0, 0)),
+    // linear damping, rotation: N.m/(rad/s)
+    ("kg.m2/s", b(1, 2, -1, 0)),
+];
+
+pub fn base_unit(name: &str) -> Option<BaseUnit> {
+    UNITS.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
+}

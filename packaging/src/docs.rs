@@ -1,0 +1,67 @@
+//! `documentation/index.html`: the model's own page (equations, defaults)
+//! followed by the variable table, generated from the same table as the XML.
+
+use model_description::{Access, Interface};
+
+/// The hand-written part of each FMU's page: what the model computes.
+fn model_text(model_identifier: &str) -> &'static str {
+    match model_identifier {
+        "GannetPlant" => include_str!("../doc/GannetPlant.html"),
+        _ => "",
+    }
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+pub fn page<M: Interface>() -> String {
+    let info = M::INFO;
+    let start = M::default();
+    let mut rows = String::new();
+    for v in M::VARIABLES {
+        let start_text = if v.has_start() {
+            match &v.access {
+                Access::Real { get, .. } => format!("{:?}", get(&start)),
+                Access::Integer { get, .. } => get(&start).to_string(),
+                Access::Boolean { get, .. } => get(&start).to_string(),
+                Access::String { get, .. } => get(&start),
+            }
+        } else {
+            String::new()
+        };
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            escape(v.name),
+            v.value_reference,
+            v.var_type().as_str(),
+            v.causality.as_str(),
+            escape(v.unit().unwrap_or("")),
+            escape(&start_text),
+            escape(v.description),
+        ));
+    }
+    format!(
+        r#"<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{name}</title>
+<style>body{{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}}
+table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:2px 6px;text-align:left}}
+code,pre{{background:#f4f4f4}}</style></head><body>
+<h1>{name} <small>{version}</small></h1>
+<p>{description}</p>
+{text}
+<h2>Variables</h2>
+<p>Generated from the variable table that the FMU's code serves; SI units, NED earth frame.</p>
+<table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>unit</th><th>start</th><th>description</th></tr>
+{rows}</table>
+<p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation; FMU state get/set and serialization supported.</p>
+</body></html>
+"#,
+        name = escape(info.model_name),
+        version = escape(info.version),
+        description = escape(info.description),
+        text = model_text(info.model_identifier),
+        rows = rows,
+        guid = model_description::guid::<M>(),
+    )
+}

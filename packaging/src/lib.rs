@@ -1,0 +1,103 @@
+//! Packing FMUs: build the `cdylib`, generate `modelDescription.xml` and the
+//! documentation page from the variable table, zip them.
+
+mod docs;
+
+use fmu_plant::fmu::GannetPlantFmu;
+use model_description::{fmi2, Interface};
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+/// One FMU to pack: its model type and the cargo package of its `cdylib`.
+pub struct FmuTarget {
+    pub package: &'static str,
+    pub model_description: fn() -> Result<String, String>,
+    pub documentation: fn() -> String,
+    pub model_identifier: &'static str,
+}
+
+fn target<M: Interface>(package: &'static str) -> FmuTarget {
+    FmuTarget {
+        package,
+        model_description: || {
+            fmi2::model_description_xml::<M>(fmi_export::fmi2::CAPABILITIES, &generation_tool())
+                .map_err(|e| e.to_string())
+        },
+        documentation: docs::page::<M>,
+        model_identifier: M::INFO.model_identifier,
+    }
+}
+
+/// Every FMU the project ships.
+pub fn targets() -> Vec<FmuTarget> {
+    vec![target::<GannetPlantFmu>("gannet-plant-fmu")]
+}
+
+pub fn generation_tool() -> String {
+    format!("gannet-mrac-fmu packaging {} (fmi-export, Rust)", env!("CARGO_PKG_VERSION"))
+}
+
+pub fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("packaging/ sits in the workspace").to_path_buf()
+}
+
+fn target_dir() -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map(PathBuf::from).unwrap_or_else(|| workspace_root().join("target"))
+}
+
+pub struct Written {
+    pub path: PathBuf,
+    pub bytes: u64,
+    pub entries: Vec<String>,
+}
+
+/// Build the shared libraries in release, then pack each FMU into `out`.
+pub fn build_all(out: &Path) -> Result<Vec<Written>, String> {
+    let targets = targets();
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    let mut cmd = Command::new(cargo);
+    cmd.current_dir(workspace_root()).args(["build", "--release", "--locked"]);
+    for t in &targets {
+        cmd.args(["-p", t.package]);
+    }
+    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+    if !status.success() {
+        return Err(format!("cargo build of the FMU libraries failed ({status})"));
+    }
+    fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    let lib_dir = target_dir().join("release");
+    targets.iter().map(|t| pack(t, &lib_dir, out)).collect()
+}
+
+/// Write `<out>/<modelIdentifier>.fmu` from a built library.
+pub fn pack(t: &FmuTarget, lib_dir: &Path, out: &Path) -> Result<Written, String> {
+    let lib = lib_dir.join(format!("lib{}.so", t.model_identifier));
+    let binary = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
+    let xml = (t.model_description)()?;
+    let files: Vec<(String, Vec<u8>)> = vec![
+        ("modelDescription.xml".into(), xml.into_bytes()),
+        (format!("binaries/linux64/{}.so", t.model_identifier), binary),
+        ("documentation/index.html".into(), (t.documentation)().into_bytes()),
+    ];
+    let path = out.join(format!("{}.fmu", t.model_identifier));
+    // Write to a temporary name and rename, so a failed run never leaves a
+    // truncated .fmu where a good one was.
+    let tmp = path.with_extension("fmu.part");
+    let file = fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let options = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    let mut entries = Vec::new();
+    for (name, data) in &files {
+        zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;
+        zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
+        entries.push(format!("{name} ({} bytes)", data.len()));
+    }
+    zip.finish().map_err(|e| format!("zip {}: {e}", path.display()))?;
+    fs::rename(&tmp, &path).map_err(|e| format!("cannot move {} into place: {e}", path.display()))?;
+    let bytes = fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
+    Ok(Written { path, bytes, entries })
+}
