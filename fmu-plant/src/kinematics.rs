@@ -3,8 +3,15 @@
 use crate::{Vector3, Vector6};
 use nalgebra::Matrix3;
 
-/// Below this |cos θ| the plant reports the ±90° pitch singularity.
+/// zyx Euler angles hold for θ in (−90°, 90°). Where cos θ falls below this
+/// (θ reached or passed ±90° between two samples) the plant reports the
+/// singularity of T(Θ) instead of integrating through it.
 pub const MIN_COS_PITCH: f64 = 1e-6;
+
+/// Is θ inside the range where T(Θ) is defined?
+pub fn pitch_ok(theta: f64) -> bool {
+    theta.cos() >= MIN_COS_PITCH
+}
 
 /// R(Θ): body-fixed linear velocity to NED, zyx convention.
 pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
@@ -22,7 +29,7 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 pub fn angle_rates_matrix(phi: f64, theta: f64) -> Option<Matrix3<f64>> {
     let (sf, cf) = phi.sin_cos();
     let (st, ct) = theta.sin_cos();
-    if ct.abs() < MIN_COS_PITCH {
+    if ct < MIN_COS_PITCH {
         return None;
     }
     let tt = st / ct;

@@ -63,8 +63,8 @@ impl PlantParams {
         if !self.w_minus_b.is_finite() {
             return Err(format!("parameter W_minus_B = {} must be finite", self.w_minus_b));
         }
-        if self.eta0[4].cos().abs() < crate::kinematics::MIN_COS_PITCH {
-            return Err(format!("parameter theta0 = {} is at ±90°, where T(Θ) is singular", self.eta0[4]));
+        if !crate::kinematics::pitch_ok(self.eta0[4]) {
+            return Err(format!("parameter theta0 = {} is not inside (−90°, 90°), where zyx Euler angles hold", self.eta0[4]));
         }
         if let Some(i) = (0..6).find(|&i| !self.eta0[i].is_finite() || !self.nu0[i].is_finite()) {
             return Err(format!("initial state component {i} is not finite"));

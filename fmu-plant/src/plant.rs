@@ -104,9 +104,9 @@ impl Plant {
             if !x.iter().all(|v| v.is_finite()) {
                 return Err(PlantError::NonFinite);
             }
-        }
-        if x[4].cos().abs() < crate::kinematics::MIN_COS_PITCH {
-            return Err(PlantError::PitchSingular { theta: x[4] });
+            if !crate::kinematics::pitch_ok(x[4]) {
+                return Err(PlantError::PitchSingular { theta: x[4] });
+            }
         }
         self.eta = x.fixed_rows::<6>(0).into();
         self.nu = x.fixed_rows::<6>(6).into();

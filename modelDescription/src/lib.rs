@@ -17,7 +17,7 @@ mod table;
 pub mod units;
 mod variable;
 
-pub use guid::guid;
+pub use guid::{guid, interface_text};
 pub use table::{check_table, TableError};
 pub use variable::{Access, Causality, Deps, Initial, Variability, Variable, VariableType};
 

@@ -1,0 +1,284 @@
+//! The FMI calling sequence and table-driven access, on a small test model,
+//! through the safe `Instance` (the C ABI is exercised from fmpy in tests/).
+
+use fmi_export::instance::{Instance, LogSink, Phase, Status};
+use fmi_export::{Events, FmuModel};
+use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
+use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// y = gain·u + k·n, n counts steps; fails a step when u > 100.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+struct Counter {
+    gain: f64,
+    k: f64,
+    u: f64,
+    y: f64,
+    n: i32,
+    label: String,
+}
+
+impl Default for Counter {
+    fn default() -> Self {
+        Counter { gain: 2.0, k: 0.5, u: 0.0, y: 0.0, n: 0, label: "start".into() }
+    }
+}
+
+type V = Variable<Counter>;
+
+impl Interface for Counter {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "Counter",
+        model_identifier: "Counter",
+        description: "test model",
+        author: "tests",
+        version: "0",
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+    };
+    const VARIABLES: &'static [V] = &[
+        V::real_parameter("gain", 1, None, "fixed gain", |m| m.gain, |m, v| m.gain = v),
+        V::real_parameter("k", 2, None, "tunable gain", |m| m.k, |m, v| m.k = v).tunable(),
+        V::real_input("u", 3, None, "input", |m| m.u, |m, v| m.u = v),
+        V::real_output("y", 4, None, "output", |m| m.y).output_deps(Deps::On(&["u"])),
+        V::integer_output("n", 5, "steps taken", |m| m.n),
+        V::string_parameter("label", 6, "refuses `bad`", |m| m.label.clone(), |m, s| {
+            if s == "bad" {
+                Err("at character 1: `bad` is not allowed".into())
+            } else {
+                m.label = s.to_string();
+                Ok(())
+            }
+        }),
+    ];
+}
+
+impl FmuModel for Counter {
+    fn exit_initialization(&mut self, _t: f64) -> Result<(), String> {
+        if self.gain <= 0.0 {
+            return Err(format!("parameter gain = {} must be > 0", self.gain));
+        }
+        Ok(())
+    }
+    fn update_outputs(&mut self, _t: f64) -> Result<(), String> {
+        self.y = self.gain * self.u + self.k * self.n as f64;
+        Ok(())
+    }
+    fn do_step(&mut self, t: f64, _h: f64, events: &mut Events) -> Result<(), String> {
+        if self.u > 100.0 {
+            return Err(format!("input u = {} too large", self.u));
+        }
+        self.n += 1;
+        events.event(format!("step {} at t = {t}", self.n));
+        Ok(())
+    }
+}
+
+#[derive(Clone, Default)]
+struct Log(Rc<RefCell<Vec<(Status, String, String)>>>);
+
+impl LogSink for Log {
+    fn log(&self, status: Status, category: &str, message: &str) {
+        self.0.borrow_mut().push((status, category.to_string(), message.to_string()));
+    }
+}
+
+impl Log {
+    fn last(&self) -> String {
+        self.0.borrow().last().map(|e| e.2.clone()).unwrap_or_default()
+    }
+    fn count(&self, category: &str) -> usize {
+        self.0.borrow().iter().filter(|e| e.1 == category).count()
+    }
+}
+
+fn new_instance() -> (Instance<Counter>, Log) {
+    let log = Log::default();
+    let inst = Instance::new("c1", model_description::guid::<Counter>(), Box::new(log.clone()), false, None);
+    (inst, log)
+}
+
+fn initialized() -> (Instance<Counter>, Log) {
+    let (mut i, log) = new_instance();
+    i.setup_experiment(0.0, Some(10.0)).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    (i, log)
+}
+
+/// Run a call through `finish`, as the binding does, returning its status.
+fn status<T>(i: &Instance<Counter>, r: Result<T, fmi_export::instance::Fail>) -> Status {
+    i.finish("call", r)
+}
+
+#[test]
+fn table_is_consistent() {
+    model_description::check_table::<Counter>().unwrap();
+}
+
+#[test]
+fn calls_out_of_sequence_are_refused_and_logged() {
+    let (mut i, log) = new_instance();
+    let r = i.do_step(0.0, 0.1);
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.last().contains("not allowed in phase Instantiated"), "{}", log.last());
+    assert_eq!(i.phase(), Phase::Instantiated, "a refused call changes nothing");
+    let r = i.get_real(&[4]);
+    assert_eq!(status(&i, r), Status::Error);
+    let r = i.exit_initialization_mode();
+    assert_eq!(status(&i, r), Status::Error);
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    assert!(i.setup_experiment(0.0, None).is_err(), "setupExperiment only before initialization");
+    assert!(i.enter_initialization_mode().is_err());
+    i.exit_initialization_mode().unwrap();
+    assert_eq!(i.phase(), Phase::StepMode);
+    i.terminate().unwrap();
+    assert!(i.do_step(0.0, 0.1).is_err());
+}
+
+#[test]
+fn non_finite_values_are_refused_and_nothing_is_applied() {
+    let (mut i, log) = initialized();
+    i.set_real(&[3], &[1.0]).unwrap();
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        let r = i.set_real(&[3, 2], &[5.0, bad]);
+        assert_eq!(status(&i, r), Status::Error);
+        assert!(log.last().contains("is not finite"), "{}", log.last());
+    }
+    assert_eq!(i.get_real(&[3, 2]).unwrap(), vec![1.0, 0.5], "the valid first value was not applied either");
+}
+
+#[test]
+fn unknown_and_wrong_type_value_references_are_refused() {
+    let (mut i, log) = initialized();
+    assert!(i.get_real(&[99]).is_err());
+    let r = i.get_integer(&[4]); // y is Real
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.last().contains("no Integer variable has value reference 4"), "{}", log.last());
+    assert!(i.set_real(&[4], &[1.0]).is_err(), "outputs cannot be set");
+}
+
+#[test]
+fn outputs_follow_inputs_before_the_step() {
+    let (mut i, _) = initialized();
+    i.set_real(&[3], &[3.0]).unwrap();
+    assert_eq!(i.get_real(&[4]).unwrap(), vec![6.0], "y = gain·u at the current point");
+    i.do_step(0.0, 0.1).unwrap();
+    assert_eq!(i.get_real(&[4]).unwrap(), vec![6.5]);
+    assert_eq!(i.get_integer(&[5]).unwrap(), vec![1]);
+}
+
+#[test]
+fn fixed_parameters_only_before_step_mode_tunable_any_time() {
+    let (mut i, _) = new_instance();
+    i.set_real(&[1], &[4.0]).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.set_real(&[1], &[3.0]).unwrap();
+    i.exit_initialization_mode().unwrap();
+    assert!(i.set_real(&[1], &[5.0]).is_err(), "fixed parameter in step mode");
+    i.set_real(&[2], &[1.5]).unwrap();
+    assert_eq!(i.get_real(&[1, 2]).unwrap(), vec![3.0, 1.5]);
+}
+
+#[test]
+fn invalid_parameter_is_named_and_can_be_corrected() {
+    let (mut i, log) = new_instance();
+    i.enter_initialization_mode().unwrap();
+    i.set_real(&[1], &[-1.0]).unwrap();
+    let r = i.exit_initialization_mode();
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.last().contains("parameter gain = -1 must be > 0"), "{}", log.last());
+    assert_eq!(i.phase(), Phase::InitializationMode);
+    i.set_real(&[1], &[1.0]).unwrap();
+    i.exit_initialization_mode().unwrap();
+}
+
+#[test]
+fn step_arguments_are_checked() {
+    let (mut i, log) = initialized();
+    for (t, h) in [(0.0, 0.0), (0.0, -0.1), (0.0, f64::NAN), (f64::INFINITY, 0.1)] {
+        assert!(i.do_step(t, h).is_err(), "t={t} h={h}");
+    }
+    let r = i.do_step(5.0, 0.1);
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.last().contains("is not the instance's time 0"), "{}", log.last());
+    i.do_step(0.0, 0.1).unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    assert!((i.time() - 0.2).abs() < 1e-15);
+}
+
+#[test]
+fn model_failure_moves_to_error_and_reset_recovers() {
+    let (mut i, log) = initialized();
+    i.set_real(&[3], &[1000.0]).unwrap();
+    let r = i.do_step(0.0, 0.1);
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.last().contains("step from t = 0 s failed: input u = 1000 too large"), "{}", log.last());
+    assert_eq!(i.phase(), Phase::Error);
+    assert_eq!(i.get_integer(&[5]).unwrap(), vec![0], "getters still answer in the error phase");
+    assert!(i.do_step(0.0, 0.1).is_err());
+    i.reset().unwrap();
+    assert_eq!(i.phase(), Phase::Instantiated);
+    i.enter_initialization_mode().unwrap();
+    assert_eq!(i.get_real(&[3]).unwrap(), vec![0.0], "reset restores start values");
+}
+
+#[test]
+fn string_setter_refusal_names_the_fault_and_changes_nothing() {
+    let (mut i, log) = new_instance();
+    let r = i.set_string(&[6, 6], &["good", "bad"]);
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.last().contains("`label` refused: at character 1"), "{}", log.last());
+    i.enter_initialization_mode().unwrap();
+    assert_eq!(i.get_string(&[6]).unwrap(), vec!["start".to_string()]);
+}
+
+#[test]
+fn snapshot_restores_and_serialization_round_trips_exactly() {
+    let (mut i, _) = initialized();
+    i.set_real(&[3], &[0.1]).unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    let snap = i.snapshot();
+    let bytes = i.serialize_state(&snap).unwrap();
+    let mut t = 0.1;
+    let mut first = Vec::new();
+    for _ in 0..5 {
+        i.set_real(&[2], &[t / 3.0]).unwrap();
+        i.do_step(t, 0.1).unwrap();
+        t += 0.1;
+        first.push(i.get_real(&[4]).unwrap()[0]);
+    }
+    for restored in [snap.clone(), i.deserialize_state(&bytes).unwrap()] {
+        i.restore(&restored).unwrap();
+        let mut t = 0.1;
+        let mut again = Vec::new();
+        for _ in 0..5 {
+            i.set_real(&[2], &[t / 3.0]).unwrap();
+            i.do_step(t, 0.1).unwrap();
+            t += 0.1;
+            again.push(i.get_real(&[4]).unwrap()[0]);
+        }
+        assert_eq!(first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), again.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
+    }
+    let mut tampered = String::from_utf8(bytes).unwrap();
+    tampered = tampered.replace(&model_description::guid::<Counter>(), "{00000000-0000-0000-0000-000000000000}");
+    assert!(i.deserialize_state(tampered.as_bytes()).is_err(), "a state of another FMU is refused");
+    assert!(i.deserialize_state(b"garbage").is_err());
+}
+
+#[test]
+fn debug_categories_gate_events_but_never_errors() {
+    let (mut i, log) = initialized();
+    i.do_step(0.0, 0.1).unwrap();
+    assert_eq!(log.count("logEvents"), 0, "logging is off");
+    i.set_debug_logging(true, &["logEvents".into()]).unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    assert_eq!(log.count("logEvents"), 1);
+    i.set_debug_logging(false, &[]).unwrap();
+    i.do_step(0.2, 0.1).unwrap();
+    assert_eq!(log.count("logEvents"), 1);
+    let r = i.set_debug_logging(true, &["noSuchCategory".into()]);
+    assert_eq!(status(&i, r), Status::Error);
+    assert!(log.count("logStatusError") >= 1, "errors are logged with logging off");
+}

@@ -1,0 +1,86 @@
+//! GUID derivation and the FMI 2.0 table rules, on small test models.
+
+use model_description::{check_table, guid, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
+
+macro_rules! model {
+    ($name:ident, $vars:expr) => {
+        #[derive(Default)]
+        struct $name {
+            a: f64,
+            b: f64,
+        }
+        impl Interface for $name {
+            const INFO: ModelInfo = ModelInfo {
+                model_name: "T",
+                model_identifier: "T",
+                description: "",
+                author: "",
+                version: "0",
+                default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+            };
+            const VARIABLES: &'static [Variable<Self>] = $vars;
+        }
+    };
+}
+
+model!(Base, &[
+    Variable::real_input("a", 1, Some("m"), "", |m: &Base| m.a, |m: &mut Base, v| m.a = v),
+    Variable::real_output("b", 2, Some("m"), "", |m: &Base| m.b).output_deps(Deps::On(&["a"])),
+]);
+model!(Renamed, &[
+    Variable::real_input("a2", 1, Some("m"), "", |m: &Renamed| m.a, |m: &mut Renamed, v| m.a = v),
+    Variable::real_output("b", 2, Some("m"), "", |m: &Renamed| m.b).output_deps(Deps::On(&["a2"])),
+]);
+model!(OtherVr, &[
+    Variable::real_input("a", 3, Some("m"), "", |m: &OtherVr| m.a, |m: &mut OtherVr, v| m.a = v),
+    Variable::real_output("b", 2, Some("m"), "", |m: &OtherVr| m.b).output_deps(Deps::On(&["a"])),
+]);
+model!(OtherUnit, &[
+    Variable::real_input("a", 1, Some("s"), "", |m: &OtherUnit| m.a, |m: &mut OtherUnit, v| m.a = v),
+    Variable::real_output("b", 2, Some("m"), "", |m: &OtherUnit| m.b).output_deps(Deps::On(&["a"])),
+]);
+model!(OtherStart, &[
+    Variable::real_input("a", 1, Some("m"), "", |m: &OtherStart| m.a + 1.0, |m: &mut OtherStart, v| m.a = v),
+    Variable::real_output("b", 2, Some("m"), "", |m: &OtherStart| m.b).output_deps(Deps::On(&["a"])),
+]);
+model!(DuplicateName, &[
+    Variable::real_input("a", 1, None, "", |m: &DuplicateName| m.a, |m: &mut DuplicateName, v| m.a = v),
+    Variable::real_output("a", 2, None, "", |m: &DuplicateName| m.b),
+]);
+model!(BadUnit, &[
+    Variable::real_output("b", 2, Some("furlong"), "", |m: &BadUnit| m.b),
+]);
+model!(DepOnOutput, &[
+    Variable::real_output("a", 1, None, "", |m: &DepOnOutput| m.a),
+    Variable::real_output("b", 2, None, "", |m: &DepOnOutput| m.b).output_deps(Deps::On(&["a"])),
+]);
+
+#[test]
+fn guid_changes_with_every_part_of_the_interface() {
+    let g = guid::<Base>();
+    assert!(g.starts_with('{') && g.ends_with('}') && g.len() == 38, "{g}");
+    assert_eq!(g, guid::<Base>());
+    for other in [guid::<Renamed>(), guid::<OtherVr>(), guid::<OtherUnit>(), guid::<OtherStart>()] {
+        assert_ne!(g, other);
+    }
+}
+
+#[test]
+fn broken_tables_are_refused_with_the_variable_named() {
+    check_table::<Base>().unwrap();
+    let e = check_table::<DuplicateName>().unwrap_err().to_string();
+    assert!(e.contains("`a`") && e.contains("not unique"), "{e}");
+    let e = check_table::<BadUnit>().unwrap_err().to_string();
+    assert!(e.contains("furlong"), "{e}");
+    let e = check_table::<DepOnOutput>().unwrap_err().to_string();
+    assert!(e.contains("not a known"), "{e}");
+}
+
+#[test]
+fn xml_declares_feedthrough_by_index() {
+    let caps = model_description::fmi2::Capabilities { can_get_and_set_fmu_state: true, can_serialize_fmu_state: true };
+    let xml = model_description::fmi2::model_description_xml::<Base>(caps, "t").unwrap();
+    assert!(xml.contains(r#"<Unknown index="2" dependencies="1"/>"#), "{xml}");
+    assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"));
+    assert!(model_description::fmi2::model_description_xml::<BadUnit>(caps, "t").is_err());
+}
