@@ -1,0 +1,34 @@
+"""Shared fixtures: the packed FMUs in dist/, and small helpers over fmpy."""
+
+import os
+import pathlib
+
+import pytest
+from fmpy import extract
+
+from helpers import ROOT, Log
+
+DIST = pathlib.Path(os.environ.get("GANNET_DIST", ROOT / "dist"))
+PLANT_FMU = DIST / "GannetPlant.fmu"
+
+
+def require(path: pathlib.Path) -> pathlib.Path:
+    if not path.exists():
+        pytest.fail(f"{path} is missing: run `cargo run --release -p packaging` first "
+                    f"(scripts/test.sh does)")
+    return path
+
+
+@pytest.fixture(scope="session")
+def plant_fmu() -> pathlib.Path:
+    return require(PLANT_FMU)
+
+
+@pytest.fixture(scope="session")
+def plant_dir(plant_fmu, tmp_path_factory) -> pathlib.Path:
+    return pathlib.Path(extract(str(plant_fmu), str(tmp_path_factory.mktemp("plant"))))
+
+
+@pytest.fixture
+def log():
+    return Log()
