@@ -265,11 +265,11 @@ impl<M: FmuModel> Instance<M> {
                 self.time
             )));
         }
+        // outputs (and what the step integrates) belong to the inputs at t
+        self.refresh_outputs()?;
         let mut events = Events::default();
         let result = self.model.do_step(t, h, &mut events);
-        for e in &events.0 {
-            self.log(Status::Ok, "logEvents", e);
-        }
+        self.log_events(&events);
         if let Err(reason) = result {
             self.phase = Phase::Error;
             return Err(Fail::error(format!("step from t = {t} s failed: {reason}")));
@@ -288,9 +288,18 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
+    fn log_events(&self, events: &Events) {
+        for e in &events.0 {
+            self.log(Status::Ok, "logEvents", e);
+        }
+    }
+
     fn refresh_outputs(&mut self) -> CallResult {
         if self.outputs_stale && matches!(self.phase, Phase::InitializationMode | Phase::StepMode) {
-            if let Err(reason) = self.model.update_outputs(self.time) {
+            let mut events = Events::default();
+            let result = self.model.update_outputs(self.time, &mut events);
+            self.log_events(&events);
+            if let Err(reason) = result {
                 self.phase = Phase::Error;
                 return Err(Fail::error(format!("computing outputs at t = {} s failed: {reason}", self.time)));
             }

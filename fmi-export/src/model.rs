@@ -24,8 +24,9 @@ pub trait FmuModel: Interface + Clone + Serialize + DeserializeOwned {
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), String>;
 
     /// Bring outputs up to date with the inputs set at time `t` (direct
-    /// feedthrough). Called before a get when an input changed.
-    fn update_outputs(&mut self, _t: f64) -> Result<(), String> {
+    /// feedthrough). Called before a get, and before a step, whenever an
+    /// input or parameter changed since the last call.
+    fn update_outputs(&mut self, _t: f64, _events: &mut Events) -> Result<(), String> {
         Ok(())
     }
 

@@ -60,7 +60,7 @@ impl FmuModel for Counter {
         }
         Ok(())
     }
-    fn update_outputs(&mut self, _t: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, _t: f64, _events: &mut Events) -> Result<(), String> {
         self.y = self.gain * self.u + self.k * self.n as f64;
         Ok(())
     }

@@ -112,7 +112,7 @@ impl FmuModel for GannetPlantFmu {
 
     /// Before initialization ends, the outputs show the initial state that
     /// the parameters set.
-    fn update_outputs(&mut self, _t: f64) -> Result<(), String> {
+    fn update_outputs(&mut self, _t: f64, _events: &mut Events) -> Result<(), String> {
         if !self.initialized {
             self.plant.reset_state();
         }

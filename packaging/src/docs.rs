@@ -7,6 +7,7 @@ use model_description::{Access, Interface};
 fn model_text(model_identifier: &str) -> &'static str {
     match model_identifier {
         "GannetPlant" => include_str!("../doc/GannetPlant.html"),
+        "MracAutopilot" => include_str!("../doc/MracAutopilot.html"),
         _ => "",
     }
 }

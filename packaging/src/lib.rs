@@ -3,6 +3,7 @@
 
 mod docs;
 
+use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
 use model_description::{fmi2, Interface};
 use std::fs;
@@ -32,7 +33,10 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
 
 /// Every FMU the project ships.
 pub fn targets() -> Vec<FmuTarget> {
-    vec![target::<GannetPlantFmu>("gannet-plant-fmu")]
+    vec![
+        target::<GannetPlantFmu>("gannet-plant-fmu"),
+        target::<MracAutopilotFmu>("mrac-autopilot-fmu"),
+    ]
 }
 
 pub fn generation_tool() -> String {

@@ -1,0 +1,5 @@
+//! Shared library of the `MracAutopilot` FMU: the FMI 2.0 entry points over
+//! [`fmu_autopilot::fmu::MracAutopilotFmu`].
+#![allow(non_snake_case)]
+
+fmi_export::export_fmi2!(fmu_autopilot::fmu::MracAutopilotFmu);

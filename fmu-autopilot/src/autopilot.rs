@@ -1,0 +1,119 @@
+//! Guidance and the three adaptive controllers, sampled at the
+//! communication points t_k (paper-model.md, "Autopilot").
+
+use crate::config::AutopilotConfig;
+use crate::control::{wrap, DofController, DofError, DofOutput};
+use crate::guidance::{Guidance, Reference};
+use crate::{Vector3, Vector6};
+use serde::{Deserialize, Serialize};
+
+/// What the autopilot reads: η = [x y z φ θ ψ] and ν = [u v w p q r].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Measurement {
+    pub eta: Vector6,
+    pub nu: Vector6,
+}
+
+impl Measurement {
+    pub fn position(&self) -> Vector3 {
+        Vector3::new(self.eta[0], self.eta[1], self.eta[2])
+    }
+}
+
+/// The autopilot's answer at t_k: τ_X, τ_Z, τ_N with the reference and, per
+/// DOF (surge, heave, yaw), s and Y for the adaptation step.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Command {
+    pub t: f64,
+    pub reference: Reference,
+    pub surge: DofOutput,
+    pub heave: DofOutput,
+    pub yaw: DofOutput,
+}
+
+impl Command {
+    /// τ = [X, Z, N]; τ_Y = τ_K = τ_M = 0.
+    pub fn tau(&self) -> [f64; 3] {
+        [self.surge.tau, self.heave.tau, self.yaw.tau]
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Autopilot {
+    pub config: AutopilotConfig,
+    /// `None` until the first command, which starts the mission at its time
+    /// with the measured heading ψ(0).
+    pub guidance: Option<Guidance>,
+    pub surge: DofController,
+    pub heave: DofController,
+    pub yaw: DofController,
+    /// The guidance keeps following ψ(0) and t_0 of the latest command until
+    /// the first step is taken.
+    pub started: bool,
+}
+
+impl Autopilot {
+    /// A fresh autopilot; `config` must have passed `validate`.
+    pub fn new(config: AutopilotConfig) -> Self {
+        Autopilot {
+            surge: DofController::new(config.surge),
+            heave: DofController::new(config.heave),
+            yaw: DofController::new(config.yaw),
+            config,
+            guidance: None,
+            started: false,
+        }
+    }
+
+    /// At a communication point t_k: the switching rule, the reference at
+    /// t_k, then τ_k (eq. 4). `events` receives way-point switches.
+    pub fn command(&mut self, t: f64, m: &Measurement, events: &mut Vec<String>) -> Command {
+        let pos = m.position();
+        let psi = m.eta[5];
+        if !self.started || self.guidance.is_none() {
+            let c = &self.config;
+            self.guidance = Some(Guidance::new(c.guidance, c.waypoints.clone(), t, psi));
+        }
+        let guidance = self.guidance.as_mut().expect("set above");
+        if let Some(e) = guidance.update(t, &pos) {
+            events.push(e);
+        }
+        let r = guidance.reference(t, &pos);
+        let (c, s) = (psi.cos(), psi.sin());
+        let along = |v: &Vector3| c * v.x + s * v.y;
+        let limit = self.config.actuator_limits;
+        let surge = self.surge.command(
+            DofError { e1: along(&(pos - r.pos)), v: m.nu[0], v_d: along(&r.vel), a_d: along(&r.acc) },
+            limit,
+        );
+        let heave = self.heave.command(
+            DofError { e1: pos.z - r.pos.z, v: m.nu[2], v_d: r.vel.z, a_d: r.acc.z },
+            limit,
+        );
+        let yaw = self.yaw.command(DofError { e1: wrap(psi - r.psi), v: m.nu[5], v_d: r.r, a_d: r.dr }, limit);
+        Command { t, reference: r, surge, heave, yaw }
+    }
+
+    /// Over [t_k, t_k + h]: p̂ += h·(−Γ·Yᵀ·s) with s_k, Y_k of `cmd` (eq. 5,
+    /// explicit Euler).
+    pub fn step(&mut self, cmd: &Command, h: f64) {
+        self.surge.adapt(&cmd.surge, h);
+        self.heave.adapt(&cmd.heave, h);
+        self.yaw.adapt(&cmd.yaw, h);
+        self.started = true;
+    }
+
+    pub fn mission_complete(&self) -> bool {
+        self.guidance.as_ref().is_some_and(|g| g.complete)
+    }
+
+    /// Index of the way-point being approached (1 at the start).
+    pub fn waypoint_index(&self) -> usize {
+        self.guidance.as_ref().map_or(1, Guidance::target_index)
+    }
+
+    /// p̂ = [m_x d_x m_z d_z m_N d_N].
+    pub fn estimates(&self) -> [f64; 6] {
+        [self.surge.m_hat, self.surge.d_hat, self.heave.m_hat, self.heave.d_hat, self.yaw.m_hat, self.yaw.d_hat]
+    }
+}

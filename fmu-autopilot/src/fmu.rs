@@ -1,0 +1,155 @@
+//! `MracAutopilot` as an FMU model: its variable table and the hooks of the
+//! FMI layer. No FFI here; `cdylib/` exports it.
+//!
+//! Outputs are computed from the inputs set at the current communication
+//! point (direct feedthrough, declared in `ModelStructure`): a master that
+//! sets η, ν and reads τ before `fmi2DoStep` gets τ_k. The step integrates
+//! p̂ by explicit Euler with s_k and Y_k.
+
+use crate::config::AutopilotConfig;
+use crate::{Autopilot, Command, Measurement};
+use fmi_export::{Events, FmuModel};
+use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct MracAutopilotFmu {
+    pub autopilot: Autopilot,
+    /// Inputs: the plant's η and ν.
+    pub meas: Measurement,
+    /// The command at the current communication point.
+    pub cmd: Option<Command>,
+    /// Set at `fmi2ExitInitializationMode`; until then parameter changes
+    /// rebuild the autopilot.
+    pub initialized: bool,
+}
+
+impl Default for MracAutopilotFmu {
+    fn default() -> Self {
+        MracAutopilotFmu {
+            autopilot: Autopilot::new(AutopilotConfig::default()),
+            meas: Measurement::default(),
+            cmd: None,
+            initialized: false,
+        }
+    }
+}
+
+impl MracAutopilotFmu {
+    fn cmd_or(&self, f: impl Fn(&Command) -> f64) -> f64 {
+        self.cmd.as_ref().map_or(0.0, f)
+    }
+}
+
+type V = Variable<MracAutopilotFmu>;
+const REF_DEPS: Deps = Deps::On(&["x", "y", "z", "psi"]);
+const NO_INPUTS: Deps = Deps::On(&[]);
+
+impl Interface for MracAutopilotFmu {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "MracAutopilot",
+        model_identifier: "MracAutopilot",
+        description: "MRAC autopilot (Garus & Giergiel eq. 4-5) for surge, heave and yaw, with LSPB \
+                      way-point guidance (eq. 6-7) and line of sight; NED",
+        author: "gannet-mrac-fmu contributors",
+        version: env!("CARGO_PKG_VERSION"),
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1500.0, step_size: 0.01 },
+    };
+
+    const VARIABLES: &'static [V] = &[
+        // --- inputs: the plant's outputs ---
+        V::real_input("x", 1, Some("m"), "Measured north position (NED)", |m| m.meas.eta[0], |m, v| m.meas.eta[0] = v),
+        V::real_input("y", 2, Some("m"), "Measured east position (NED)", |m| m.meas.eta[1], |m, v| m.meas.eta[1] = v),
+        V::real_input("z", 3, Some("m"), "Measured depth, down positive (NED)", |m| m.meas.eta[2], |m, v| m.meas.eta[2] = v),
+        V::real_input("phi", 4, Some("rad"), "Measured roll (unused by the law)", |m| m.meas.eta[3], |m, v| m.meas.eta[3] = v),
+        V::real_input("theta", 5, Some("rad"), "Measured pitch (unused by the law)", |m| m.meas.eta[4], |m, v| m.meas.eta[4] = v),
+        V::real_input("psi", 6, Some("rad"), "Measured heading", |m| m.meas.eta[5], |m, v| m.meas.eta[5] = v),
+        V::real_input("u", 7, Some("m/s"), "Measured surge velocity", |m| m.meas.nu[0], |m, v| m.meas.nu[0] = v),
+        V::real_input("v", 8, Some("m/s"), "Measured sway velocity (unused by the law)", |m| m.meas.nu[1], |m, v| m.meas.nu[1] = v),
+        V::real_input("w", 9, Some("m/s"), "Measured heave velocity", |m| m.meas.nu[2], |m, v| m.meas.nu[2] = v),
+        V::real_input("p", 10, Some("rad/s"), "Measured roll rate (unused by the law)", |m| m.meas.nu[3], |m, v| m.meas.nu[3] = v),
+        V::real_input("q", 11, Some("rad/s"), "Measured pitch rate (unused by the law)", |m| m.meas.nu[4], |m, v| m.meas.nu[4] = v),
+        V::real_input("r", 12, Some("rad/s"), "Measured yaw rate", |m| m.meas.nu[5], |m, v| m.meas.nu[5] = v),
+        // --- outputs: commands, references, estimates, progress ---
+        V::real_output("tau_X", 20, Some("N"), "Surge force command (eq. 4)", |m| m.cmd_or(|c| c.surge.tau))
+            .output_deps(Deps::On(&["x", "y", "z", "psi", "u"])),
+        V::real_output("tau_Z", 21, Some("N"), "Heave force command (eq. 4)", |m| m.cmd_or(|c| c.heave.tau))
+            .output_deps(Deps::On(&["x", "y", "z", "psi", "w"])),
+        V::real_output("tau_N", 22, Some("N.m"), "Yaw moment command (eq. 4)", |m| m.cmd_or(|c| c.yaw.tau))
+            .output_deps(Deps::On(&["x", "y", "z", "psi", "r"])),
+        V::real_output("x_d", 23, Some("m"), "Reference north position", |m| m.cmd_or(|c| c.reference.pos.x)).output_deps(REF_DEPS),
+        V::real_output("y_d", 24, Some("m"), "Reference east position", |m| m.cmd_or(|c| c.reference.pos.y)).output_deps(REF_DEPS),
+        V::real_output("z_d", 25, Some("m"), "Reference depth", |m| m.cmd_or(|c| c.reference.pos.z)).output_deps(REF_DEPS),
+        V::real_output("psi_d", 26, Some("rad"), "Reference heading (course plus line of sight)", |m| m.cmd_or(|c| c.reference.psi)).output_deps(REF_DEPS),
+        V::real_output("m_x_hat", 30, Some("kg"), "Estimated surge mass", |m| m.autopilot.surge.m_hat).output_deps(NO_INPUTS),
+        V::real_output("d_x_hat", 31, Some("kg/m"), "Estimated quadratic surge damping", |m| m.autopilot.surge.d_hat).output_deps(NO_INPUTS),
+        V::real_output("m_z_hat", 32, Some("kg"), "Estimated heave mass", |m| m.autopilot.heave.m_hat).output_deps(NO_INPUTS),
+        V::real_output("d_z_hat", 33, Some("kg/m"), "Estimated quadratic heave damping", |m| m.autopilot.heave.d_hat).output_deps(NO_INPUTS),
+        V::real_output("m_N_hat", 34, Some("kg.m2"), "Estimated yaw inertia", |m| m.autopilot.yaw.m_hat).output_deps(NO_INPUTS),
+        V::real_output("d_N_hat", 35, Some("kg.m2"), "Estimated quadratic yaw damping", |m| m.autopilot.yaw.d_hat).output_deps(NO_INPUTS),
+        V::integer_output("waypoint_index", 40, "Index (0-based) of the way-point being approached", |m| m.autopilot.waypoint_index() as i32)
+            .output_deps(REF_DEPS),
+        V::boolean_output("mission_complete", 41, "The last way-point has been reached", |m| m.autopilot.mission_complete())
+            .output_deps(REF_DEPS),
+        // --- gains (Appendix A, entries X, Z, N) ---
+        V::real_parameter("K_D_X", 100, Some("kg/s"), "Surge feedback gain K_D", |m| m.autopilot.config.surge.k_d, |m, v| m.autopilot.config.surge.k_d = v),
+        V::real_parameter("K_D_Z", 101, Some("kg/s"), "Heave feedback gain K_D", |m| m.autopilot.config.heave.k_d, |m, v| m.autopilot.config.heave.k_d = v),
+        V::real_parameter("K_D_N", 102, Some("kg.m2/s"), "Yaw feedback gain K_D", |m| m.autopilot.config.yaw.k_d, |m, v| m.autopilot.config.yaw.k_d = v),
+        V::real_parameter("Lambda_X", 103, Some("1/s"), "Surge error weighting Λ", |m| m.autopilot.config.surge.lambda, |m, v| m.autopilot.config.surge.lambda = v),
+        V::real_parameter("Lambda_Z", 104, Some("1/s"), "Heave error weighting Λ", |m| m.autopilot.config.heave.lambda, |m, v| m.autopilot.config.heave.lambda = v),
+        V::real_parameter("Lambda_N", 105, Some("1/s"), "Yaw error weighting Λ", |m| m.autopilot.config.yaw.lambda, |m, v| m.autopilot.config.yaw.lambda = v),
+        V::real_parameter("Gamma_X", 106, None, "Surge adaptation gain Γ (0: no adaptation)", |m| m.autopilot.config.surge.gamma, |m, v| m.autopilot.config.surge.gamma = v),
+        V::real_parameter("Gamma_Z", 107, None, "Heave adaptation gain Γ (0: no adaptation)", |m| m.autopilot.config.heave.gamma, |m, v| m.autopilot.config.heave.gamma = v),
+        V::real_parameter("Gamma_N", 108, None, "Yaw adaptation gain Γ (0: no adaptation)", |m| m.autopilot.config.yaw.gamma, |m, v| m.autopilot.config.yaw.gamma = v),
+        // --- initial estimates: half the nominal values ---
+        V::real_parameter("m_x_hat0", 110, Some("kg"), "Initial surge mass estimate", |m| m.autopilot.config.surge.m_hat0, |m, v| m.autopilot.config.surge.m_hat0 = v),
+        V::real_parameter("d_x_hat0", 111, Some("kg/m"), "Initial quadratic surge damping estimate", |m| m.autopilot.config.surge.d_hat0, |m, v| m.autopilot.config.surge.d_hat0 = v),
+        V::real_parameter("m_z_hat0", 112, Some("kg"), "Initial heave mass estimate", |m| m.autopilot.config.heave.m_hat0, |m, v| m.autopilot.config.heave.m_hat0 = v),
+        V::real_parameter("d_z_hat0", 113, Some("kg/m"), "Initial quadratic heave damping estimate", |m| m.autopilot.config.heave.d_hat0, |m, v| m.autopilot.config.heave.d_hat0 = v),
+        V::real_parameter("m_N_hat0", 114, Some("kg.m2"), "Initial yaw inertia estimate", |m| m.autopilot.config.yaw.m_hat0, |m, v| m.autopilot.config.yaw.m_hat0 = v),
+        V::real_parameter("d_N_hat0", 115, Some("kg.m2"), "Initial quadratic yaw damping estimate", |m| m.autopilot.config.yaw.d_hat0, |m, v| m.autopilot.config.yaw.d_hat0 = v),
+        // --- guidance ---
+        V::real_parameter("speed", 120, Some("m/s"), "Cruise speed U of the translation LSPB", |m| m.autopilot.config.guidance.speed, |m, v| m.autopilot.config.guidance.speed = v),
+        V::real_parameter("accel", 121, Some("m/s2"), "Acceleration A of the translation LSPB", |m| m.autopilot.config.guidance.accel, |m, v| m.autopilot.config.guidance.accel = v),
+        V::real_parameter("turn_rate", 122, Some("rad/s"), "Cruise rate R of the turn LSPB", |m| m.autopilot.config.guidance.turn_rate, |m, v| m.autopilot.config.guidance.turn_rate = v),
+        V::real_parameter("turn_accel", 123, Some("rad/s2"), "Acceleration α of the turn LSPB", |m| m.autopilot.config.guidance.turn_accel, |m, v| m.autopilot.config.guidance.turn_accel = v),
+        V::real_parameter("acceptance_radius", 124, Some("m"), "Radius of the acceptance sphere around a way-point", |m| m.autopilot.config.guidance.acceptance_radius, |m, v| m.autopilot.config.guidance.acceptance_radius = v),
+        V::real_parameter("lookahead", 125, Some("m"), "Line-of-sight look-ahead distance Δ", |m| m.autopilot.config.guidance.lookahead, |m, v| m.autopilot.config.guidance.lookahead = v),
+        V::string_parameter("waypoints", 130, "Way-points \"x,y,z; x,y,z; ...\" in NED metres; the first is the start", |m| m.autopilot.config.waypoints_text.clone(), |m, s| m.autopilot.config.set_waypoints(s)),
+        // --- actuator limits (off by default) ---
+        V::boolean_parameter("actuator_limits", 140, "Saturate |tau| at tau_max per DOF", |m| m.autopilot.config.actuator_limits, |m, v| m.autopilot.config.actuator_limits = v),
+        V::real_parameter("tau_max_X", 141, Some("N"), "Surge force limit", |m| m.autopilot.config.surge.tau_max, |m, v| m.autopilot.config.surge.tau_max = v),
+        V::real_parameter("tau_max_Z", 142, Some("N"), "Heave force limit", |m| m.autopilot.config.heave.tau_max, |m, v| m.autopilot.config.heave.tau_max = v),
+        V::real_parameter("tau_max_N", 143, Some("N.m"), "Yaw moment limit", |m| m.autopilot.config.yaw.tau_max, |m, v| m.autopilot.config.yaw.tau_max = v),
+    ];
+}
+
+impl FmuModel for MracAutopilotFmu {
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
+        self.autopilot.config.validate()?;
+        self.autopilot = Autopilot::new(self.autopilot.config.clone());
+        self.initialized = true;
+        Ok(())
+    }
+
+    fn update_outputs(&mut self, t: f64, events: &mut Events) -> Result<(), String> {
+        if !self.initialized {
+            // parameters may still change; outputs are shown only for a
+            // valid configuration (exit initialization names a bad one)
+            if self.autopilot.config.validate().is_err() {
+                return Ok(());
+            }
+            self.autopilot = Autopilot::new(self.autopilot.config.clone());
+        }
+        let mut switched = Vec::new();
+        self.cmd = Some(self.autopilot.command(t, &self.meas, &mut switched));
+        switched.into_iter().for_each(|e| events.event(e));
+        Ok(())
+    }
+
+    fn do_step(&mut self, t: f64, h: f64, _events: &mut Events) -> Result<(), String> {
+        let cmd = self.cmd.ok_or_else(|| format!("no command computed at t = {t} s"))?;
+        self.autopilot.step(&cmd, h);
+        Ok(())
+    }
+}

@@ -1,0 +1,53 @@
+//! The way-point list `"x,y,z; x,y,z; ..."` (NED metres).
+
+use crate::Vector3;
+
+/// The paper mission (NED): start, dive, then the horizontal pattern and a
+/// final climb-back to 15 m.
+pub const PAPER_MISSION: &str =
+    "0,0,5; 0,0,10; 50,0,10; 80,30,10; 80,80,10; 30,80,10; 10,50,10; 10,-10,10; 10,10,15";
+
+/// Parse way-points. Errors name the way-point (1-based) and the character
+/// position (1-based) of the fault. A trailing `;` is accepted.
+pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
+    let mut points = Vec::new();
+    let mut offset = 0;
+    let items: Vec<&str> = text.split(';').collect();
+    for (i, item) in items.iter().enumerate() {
+        let start = offset;
+        offset += item.len() + 1;
+        if item.trim().is_empty() && i + 1 == items.len() && i > 0 {
+            break; // trailing ';'
+        }
+        let n = i + 1;
+        let mut coords = Vec::new();
+        let mut c_off = start;
+        for field in item.split(',') {
+            let pos = c_off + (field.len() - field.trim_start().len()) + 1;
+            c_off += field.len() + 1;
+            let f = field.trim();
+            if f.is_empty() {
+                return Err(format!("way-point {n} (character {pos}): empty coordinate"));
+            }
+            let value: f64 = f
+                .parse()
+                .map_err(|_| format!("way-point {n} (character {pos}): `{f}` is not a number"))?;
+            if !value.is_finite() {
+                return Err(format!("way-point {n} (character {pos}): `{f}` is not finite"));
+            }
+            coords.push(value);
+        }
+        if coords.len() != 3 {
+            return Err(format!(
+                "way-point {n} (character {}): {} coordinates, expected 3 (x,y,z)",
+                start + 1,
+                coords.len()
+            ));
+        }
+        points.push(Vector3::new(coords[0], coords[1], coords[2]));
+    }
+    if points.len() < 2 {
+        return Err(format!("{} way-point(s): a mission needs at least 2", points.len()));
+    }
+    Ok(points)
+}

@@ -1,0 +1,66 @@
+//! Way-point strings and parameter checks: errors name the fault.
+
+use fmu_autopilot::config::AutopilotConfig;
+use fmu_autopilot::waypoints::{parse, PAPER_MISSION};
+
+fn err(text: &str) -> String {
+    parse(text).unwrap_err()
+}
+
+#[test]
+fn the_paper_mission_parses() {
+    let p = parse(PAPER_MISSION).unwrap();
+    assert_eq!(p.len(), 9);
+    assert_eq!((p[2].x, p[2].y, p[2].z), (50.0, 0.0, 10.0));
+    assert_eq!((p[7].y, p[8].z), (-10.0, 15.0));
+    assert_eq!(parse("0,0,5; 1,2,3;").unwrap().len(), 2, "trailing ; accepted");
+    assert_eq!(parse(" 0 , 0 , 5 ;1e1,2,3").unwrap()[1].x, 10.0);
+}
+
+#[test]
+fn malformed_strings_name_the_way_point_and_character() {
+    assert_eq!(err("0,0,5; 0,x,10"), "way-point 2 (character 10): `x` is not a number");
+    assert_eq!(err("0,0,5; 1,2"), "way-point 2 (character 7): 2 coordinates, expected 3 (x,y,z)");
+    assert_eq!(err("0,0,5;1,2,3,4"), "way-point 2 (character 7): 4 coordinates, expected 3 (x,y,z)");
+    assert_eq!(err("0,,5; 1,2,3"), "way-point 1 (character 3): empty coordinate");
+    assert_eq!(err("0,0,5; nan,0,0"), "way-point 2 (character 8): `nan` is not finite");
+    assert_eq!(err("0,0,5; 1e999,0,0"), "way-point 2 (character 8): `1e999` is not finite");
+    assert!(err("0,0,5").contains("at least 2"));
+    assert!(err("").contains("way-point 1"));
+    assert!(err(";;;").contains("way-point 1"));
+}
+
+#[test]
+fn parameter_checks_name_the_parameter() {
+    AutopilotConfig::default().validate().unwrap();
+    let cases: [(fn(&mut AutopilotConfig), &str); 7] = [
+        (|c| c.surge.k_d = 0.0, "K_D_X"),
+        (|c| c.yaw.lambda = -1.0, "Lambda_N"),
+        (|c| c.heave.gamma = -0.1, "Gamma_Z"),
+        (|c| c.guidance.speed = 0.0, "speed"),
+        (|c| c.guidance.turn_accel = f64::NAN, "turn_accel"),
+        (|c| c.guidance.acceptance_radius = 3.0, "acceptance_radius"),
+        (|c| c.surge.m_hat0 = f64::INFINITY, "m_x_hat0"),
+    ];
+    for (change, name) in cases {
+        let mut c = AutopilotConfig::default();
+        change(&mut c);
+        let e = c.validate().unwrap_err();
+        assert!(e.contains(name), "`{e}` should name {name}");
+    }
+    let mut c = AutopilotConfig::default();
+    c.set_waypoints("0,0,0; 0,0,1.5").unwrap();
+    let e = c.validate().unwrap_err();
+    assert!(e.contains("leg 1") && e.contains("1.5 m"), "{e}");
+    let mut c = AutopilotConfig::default();
+    c.heave.gamma = 0.0;
+    c.validate().expect("Γ = 0 (no adaptation) is allowed");
+}
+
+#[test]
+fn a_refused_string_keeps_the_previous_way_points() {
+    let mut c = AutopilotConfig::default();
+    assert!(c.set_waypoints("1,2").is_err());
+    assert_eq!(c.waypoints_text, PAPER_MISSION);
+    assert_eq!(c.waypoints.len(), 9);
+}

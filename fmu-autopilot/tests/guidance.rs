@@ -1,0 +1,111 @@
+//! Guidance: turn then translate, line of sight, switching, the mission.
+
+use fmu_autopilot::config::AutopilotConfig;
+use fmu_autopilot::control::wrap;
+use fmu_autopilot::guidance::Guidance;
+use fmu_autopilot::{waypoints, Autopilot, Measurement, Vector3, Vector6};
+use std::f64::consts::PI;
+
+fn guidance(points: &str, psi0: f64) -> Guidance {
+    let c = AutopilotConfig::default();
+    Guidance::new(c.guidance, waypoints::parse(points).unwrap(), 0.0, psi0)
+}
+
+#[test]
+fn wrap_is_in_minus_pi_to_pi() {
+    for a in [-10.0, -PI, -1.0, 0.0, 1.0, PI, 7.5] {
+        let w = wrap(a);
+        assert!((-PI..PI).contains(&w), "{a} -> {w}");
+        assert!(((a - w) / (2.0 * PI)).fract().abs() < 1e-12 || ((a - w) / (2.0 * PI)).fract().abs() > 1.0 - 1e-12);
+    }
+    assert_eq!(wrap(PI), -PI, "a half turn is −π");
+}
+
+#[test]
+fn a_segment_turns_in_place_then_translates() {
+    let g = guidance("0,0,5; 0,10,5", 0.0); // course east: +90°
+    let seg = &g.segment;
+    assert!((seg.course - PI / 2.0).abs() < 1e-12);
+    let mid_turn = seg.turn.t_final / 2.0;
+    let r = g.reference(mid_turn, &Vector3::new(0.0, 0.0, 5.0));
+    assert_eq!(r.pos, Vector3::new(0.0, 0.0, 5.0), "position holds P_i while turning");
+    assert!(r.r > 0.0 && (r.psi - PI / 4.0).abs() < 1e-9, "half-way through the turn: {r:?}");
+    let t = seg.turn.t_final + 1.0;
+    let r = g.reference(t, &Vector3::new(0.0, 0.05, 5.0));
+    assert!(r.pos.y > 0.0 && r.vel.y > 0.0 && r.r == 0.0);
+    assert!(!g.arrived(seg.duration() - 0.01) && g.arrived(seg.duration()));
+}
+
+#[test]
+fn half_turn_goes_through_minus_pi() {
+    let g = guidance("0,0,5; -10,0,5", 0.0);
+    assert!((g.segment.course + PI).abs() < 1e-12 && g.segment.turn_sign < 0.0);
+}
+
+#[test]
+fn vertical_leg_keeps_the_heading() {
+    let g = guidance("0,0,5; 0,0,10", 0.3);
+    assert_eq!(g.segment.turn.t_final, 0.0);
+    let r = g.reference(5.0, &Vector3::new(0.0, 0.0, 6.0));
+    assert_eq!(r.psi, 0.3);
+    assert!(r.vel.z > 0.0 && r.vel.x == 0.0);
+}
+
+#[test]
+fn line_of_sight_steers_back_to_the_track() {
+    let g = guidance("0,0,5; 50,0,5", 0.0); // northward track, no turn
+    let t = 20.0;
+    let starboard = g.reference(t, &Vector3::new(10.0, 2.0, 5.0));
+    let port = g.reference(t, &Vector3::new(10.0, -2.0, 5.0));
+    assert!((starboard.psi - (-2.0f64).atan2(5.0)).abs() < 1e-12, "east of a north track: head left");
+    assert!(port.psi > 0.0);
+}
+
+#[test]
+fn switching_happens_only_inside_the_acceptance_sphere() {
+    let mut g = guidance("0,0,5; 0,0,10; 20,0,10", 0.0);
+    let t_arrive = g.segment.duration();
+    let target = Vector3::new(0.0, 0.0, 10.0);
+    // reference arrived, vehicle 1.5 m away: no switch
+    assert_eq!(g.update(t_arrive + 5.0, &(target + Vector3::new(0.0, 1.5, 0.0))), None);
+    // inside, but the reference has not arrived: no switch
+    assert_eq!(g.update(t_arrive - 1.0, &target), None);
+    assert_eq!(g.target_index(), 1);
+    // both: switch, and the next segment starts now from P_1
+    let e = g.update(t_arrive + 6.0, &(target + Vector3::new(0.0, 0.9, 0.0))).unwrap();
+    assert!(e.contains("way-point 1 reached"), "{e}");
+    assert_eq!((g.target_index(), g.segment.t_start, g.segment.from), (2, t_arrive + 6.0, target));
+}
+
+/// The paper mission, the real 6-DOF plant, the Rust crates directly.
+#[test]
+fn the_paper_mission_completes_with_every_waypoint_in_order() {
+    let mut plant = fmu_plant::Plant::default();
+    let mut ap = Autopilot::new(AutopilotConfig::default());
+    let points = waypoints::parse(waypoints::PAPER_MISSION).unwrap();
+    let h = 0.01;
+    let mut reached = Vec::new();
+    let mut t_done = None;
+    for k in 0..150_000 {
+        let t = k as f64 * h;
+        let m = Measurement { eta: plant.eta, nu: plant.nu };
+        let before = ap.waypoint_index();
+        let mut events = Vec::new();
+        let c = ap.command(t, &m, &mut events);
+        if ap.waypoint_index() != before || ap.mission_complete() {
+            let dist = (m.position() - points[before]).norm();
+            assert!(dist <= 1.0, "switched {dist} m from way-point {before}");
+            reached.push(before);
+        }
+        if ap.mission_complete() {
+            t_done = Some(t);
+            break;
+        }
+        ap.step(&c, h);
+        let tau = Vector6::new(c.surge.tau, 0.0, c.heave.tau, 0.0, 0.0, c.yaw.tau);
+        plant.step(h, &tau, &fmu_plant::Vector3::zeros()).unwrap();
+    }
+    assert_eq!(reached, (1..points.len()).collect::<Vec<_>>());
+    let t_done = t_done.expect("mission completes before 1500 s");
+    assert!(t_done < 1500.0);
+}
