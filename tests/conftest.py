@@ -10,6 +10,7 @@ from helpers import ROOT, Log
 
 DIST = pathlib.Path(os.environ.get("GANNET_DIST", ROOT / "dist"))
 PLANT_FMU = DIST / "GannetPlant.fmu"
+AUTOPILOT_FMU = DIST / "MracAutopilot.fmu"
 
 
 def require(path: pathlib.Path) -> pathlib.Path:
@@ -32,3 +33,13 @@ def plant_dir(plant_fmu, tmp_path_factory) -> pathlib.Path:
 @pytest.fixture
 def log():
     return Log()
+
+
+@pytest.fixture(scope="session")
+def autopilot_fmu() -> pathlib.Path:
+    return require(AUTOPILOT_FMU)
+
+
+@pytest.fixture(scope="session")
+def autopilot_dir(autopilot_fmu, tmp_path_factory) -> pathlib.Path:
+    return pathlib.Path(extract(str(autopilot_fmu), str(tmp_path_factory.mktemp("autopilot"))))

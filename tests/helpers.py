@@ -58,6 +58,18 @@ class Slave:
     def get(self, *names):
         return self.fmu.getReal([self.vr[n] for n in names])
 
+    def get_int(self, name):
+        return self.fmu.getInteger([self.vr[name]])[0]
+
+    def get_bool(self, name):
+        return bool(self.fmu.getBoolean([self.vr[name]])[0])
+
+    def get_str(self, name):
+        return self.fmu.getString([self.vr[name]])[0].decode()
+
+    def set_str(self, name, value):
+        self.fmu.setString([self.vr[name]], [value])
+
     def step(self, h):
         self.fmu.doStep(self.t, h)
         self.t += h
@@ -71,3 +83,13 @@ def run_cargo_example(package, example, *args) -> str:
     """Run a Rust example (release) and return its stdout."""
     cmd = ["cargo", "run", "-q", "--release", "-p", package, "--example", example, "--", *map(str, args)]
     return subprocess.run(cmd, cwd=ROOT, check=True, capture_output=True, text=True).stdout
+
+
+def status_of(call, *args):
+    """The fmi2Status of a wrapped fmpy call (fmpy raises above fmi2Warning)."""
+    from fmpy.fmi1 import FMICallException
+    try:
+        call(*args)
+        return 0
+    except FMICallException as e:
+        return e.status

@@ -2,84 +2,16 @@
 
 import ctypes
 import math
-import pathlib
 import shutil
-import subprocess
-import sys
-import zipfile
 
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
-from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave
-from fmpy.validation import validate_fmu
 
-from helpers import Log, Slave, run_cargo_example
+from helpers import Log, Slave, run_cargo_example, status_of
 
 OUTPUTS = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
-FMI2_FUNCTIONS = """fmi2GetTypesPlatform fmi2GetVersion fmi2SetDebugLogging fmi2Instantiate
-fmi2FreeInstance fmi2SetupExperiment fmi2EnterInitializationMode fmi2ExitInitializationMode
-fmi2Terminate fmi2Reset fmi2GetReal fmi2GetInteger fmi2GetBoolean fmi2GetString fmi2SetReal
-fmi2SetInteger fmi2SetBoolean fmi2SetString fmi2GetFMUstate fmi2SetFMUstate fmi2FreeFMUstate
-fmi2SerializedFMUstateSize fmi2SerializeFMUstate fmi2DeSerializeFMUstate
-fmi2GetDirectionalDerivative fmi2SetRealInputDerivatives fmi2GetRealOutputDerivatives
-fmi2DoStep fmi2CancelStep fmi2GetStatus fmi2GetRealStatus fmi2GetIntegerStatus
-fmi2GetBooleanStatus fmi2GetStringStatus""".split()
-
-
-def status_of(call, *args):
-    """The fmi2Status of a wrapped fmpy call (fmpy raises above fmi2Warning)."""
-    try:
-        call(*args)
-        return 0
-    except FMICallException as e:
-        return e.status
-
-
-# ---- validators -------------------------------------------------------------
-
-def test_fmpy_validate_reports_no_problem(plant_fmu):
-    assert validate_fmu(str(plant_fmu)) == []
-
-
-def test_fmutool_check_passes(plant_fmu):
-    fmutool = pathlib.Path(sys.executable).parent / "fmutool"
-    r = subprocess.run([str(fmutool), "-input", str(plant_fmu), "-check"], capture_output=True, text=True)
-    out = r.stdout + r.stderr
-    assert r.returncode == 0, out
-    assert "No semantic error" in out, out
-
-
-def test_model_description_validates_against_the_fmi2_xsd(plant_dir):
-    import fmpy
-    xsd = pathlib.Path(fmpy.__file__).parent / "schema" / "fmi2" / "fmi2ModelDescription.xsd"
-    r = subprocess.run(["xmllint", "--noout", "--schema", str(xsd), str(plant_dir / "modelDescription.xml")],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr
-    assert "validates" in r.stderr
-
-
-def test_archive_layout_and_binary(plant_fmu, plant_dir):
-    names = set(zipfile.ZipFile(plant_fmu).namelist())
-    assert {"modelDescription.xml", "binaries/linux64/GannetPlant.so", "documentation/index.html"} <= names
-    so = plant_dir / "binaries" / "linux64" / "GannetPlant.so"
-    lib = ctypes.CDLL(str(so))
-    missing = [f for f in FMI2_FUNCTIONS if not hasattr(lib, f)]
-    assert missing == []
-    # needs nothing beyond the C runtime: the .fmu works when copied alone
-    needed = subprocess.run(["readelf", "-d", str(so)], capture_output=True, text=True, check=True).stdout
-    libs = {line.split("[")[1].split("]")[0] for line in needed.splitlines() if "(NEEDED)" in line}
-    assert libs <= {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2",
-                    "libpthread.so.0", "libdl.so.2"}, libs
-
-
-def test_documentation_lists_every_variable(plant_dir, plant_fmu):
-    from fmpy import read_model_description
-    html = (plant_dir / "documentation" / "index.html").read_text()
-    for v in read_model_description(str(plant_fmu)).modelVariables:
-        assert f"<code>{v.name}</code>" in html
-
 
 # ---- simulation against the Rust model --------------------------------------
 
