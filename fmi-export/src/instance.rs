@@ -13,7 +13,6 @@ use crate::model::{Events, FmuModel};
 use crate::snapshot::Snapshot;
 use model_description::{Access, Causality, Initial, Variability, Variable, VariableType, LOG_CATEGORIES};
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 use std::ffi::CString;
 use std::path::PathBuf;
 
@@ -75,7 +74,7 @@ pub struct Instance<M: FmuModel> {
     time: f64,
     model: M,
     outputs_stale: bool,
-    index: HashMap<(VariableType, u32), usize>,
+    index: VrIndex,
     resource_dir: Option<PathBuf>,
     /// Keeps the strings returned by the last string get alive, as FMI
     /// requires, until the next one.
@@ -90,11 +89,7 @@ impl<M: FmuModel> Instance<M> {
         logging_on: bool,
         resource_dir: Option<PathBuf>,
     ) -> Self {
-        let index = M::VARIABLES
-            .iter()
-            .enumerate()
-            .map(|(i, v)| ((v.var_type(), v.value_reference), i))
-            .collect();
+        let index = VrIndex::new(M::VARIABLES);
         Instance {
             name: name.to_string(),
             guid,
@@ -282,8 +277,8 @@ impl<M: FmuModel> Instance<M> {
     // ---- variables -------------------------------------------------------
 
     fn lookup(&self, vt: VariableType, vr: u32) -> CallResult<&'static Variable<M>> {
-        match self.index.get(&(vt, vr)) {
-            Some(&i) => Ok(&M::VARIABLES[i]),
+        match self.index.get(vt, vr) {
+            Some(i) => Ok(&M::VARIABLES[i]),
             None => Err(Fail::error(format!("no {} variable has value reference {vr}", vt.as_str()))),
         }
     }
@@ -308,48 +303,54 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// Read `vrs` into `out` (same length), in the phases where getting is
+    /// allowed; no allocation on this hot path.
     fn get_with<T>(
         &mut self,
         vt: VariableType,
         vrs: &[u32],
+        out: &mut [T],
         pick: impl Fn(&Access<M>, &M) -> T,
-    ) -> CallResult<Vec<T>> {
+    ) -> CallResult {
         self.require(
             "get",
             &[Phase::InitializationMode, Phase::StepMode, Phase::Terminated, Phase::Error],
         )?;
         self.refresh_outputs()?;
-        vrs.iter()
-            .map(|&vr| self.lookup(vt, vr).map(|v| pick(&v.access, &self.model)))
-            .collect()
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+            *o = pick(&self.lookup(vt, vr)?.access, &self.model);
+        }
+        Ok(())
     }
 
-    pub fn get_real(&mut self, vrs: &[u32]) -> CallResult<Vec<f64>> {
-        self.get_with(VariableType::Real, vrs, |a, m| match a {
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
+        self.get_with(VariableType::Real, vrs, out, |a, m| match a {
             Access::Real { get, .. } => get(m),
             _ => unreachable!("indexed by type"),
         })
     }
 
-    pub fn get_integer(&mut self, vrs: &[u32]) -> CallResult<Vec<i32>> {
-        self.get_with(VariableType::Integer, vrs, |a, m| match a {
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
+        self.get_with(VariableType::Integer, vrs, out, |a, m| match a {
             Access::Integer { get, .. } => get(m),
             _ => unreachable!("indexed by type"),
         })
     }
 
-    pub fn get_boolean(&mut self, vrs: &[u32]) -> CallResult<Vec<bool>> {
-        self.get_with(VariableType::Boolean, vrs, |a, m| match a {
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
+        self.get_with(VariableType::Boolean, vrs, out, |a, m| match a {
             Access::Boolean { get, .. } => get(m),
             _ => unreachable!("indexed by type"),
         })
     }
 
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
-        self.get_with(VariableType::String, vrs, |a, m| match a {
+        let mut out = vec![String::new(); vrs.len()];
+        self.get_with(VariableType::String, vrs, &mut out, |a, m| match a {
             Access::String { get, .. } => get(m),
             _ => unreachable!("indexed by type"),
-        })
+        })?;
+        Ok(out)
     }
 
     /// May `v` be set now? (FMI 2.0, 4.2.4: before and during initialization,
@@ -383,7 +384,8 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Check every value first, then apply them all: a refused call changes
-    /// nothing.
+    /// nothing. Two passes over the (cheap) index instead of a plan vector,
+    /// so the hot path does not allocate.
     fn set_with<T: Copy>(
         &mut self,
         vt: VariableType,
@@ -392,15 +394,14 @@ impl<M: FmuModel> Instance<M> {
         setter: impl Fn(&Access<M>) -> Option<fn(&mut M, T)>,
         check: impl Fn(&Variable<M>, T) -> CallResult,
     ) -> CallResult {
-        let mut plan = Vec::with_capacity(vrs.len());
         for (&vr, &value) in vrs.iter().zip(values) {
             let v = self.lookup(vt, vr)?;
             self.check_settable(v)?;
             check(v, value)?;
-            plan.push((setter(&v.access).expect("checked settable"), value));
         }
-        for (set, value) in plan {
-            set(&mut self.model, value);
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let v = self.lookup(vt, vr)?;
+            setter(&v.access).expect("checked settable")(&mut self.model, value);
         }
         self.outputs_stale = true;
         Ok(())
@@ -499,5 +500,39 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn deserialize_state(&self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
         Snapshot::from_bytes(bytes, &self.guid).map_err(Fail::error)
+    }
+}
+
+/// Value reference → table row, per type: a dense vector, because FMU
+/// value references are small integers and this lookup is on every get/set.
+struct VrIndex {
+    by_type: [Vec<Option<u16>>; 4],
+}
+
+impl VrIndex {
+    fn slot(vt: VariableType) -> usize {
+        match vt {
+            VariableType::Real => 0,
+            VariableType::Integer => 1,
+            VariableType::Boolean => 2,
+            VariableType::String => 3,
+        }
+    }
+
+    fn new<M>(vars: &[Variable<M>]) -> Self {
+        let mut by_type: [Vec<Option<u16>>; 4] = Default::default();
+        for (i, v) in vars.iter().enumerate() {
+            let t = &mut by_type[Self::slot(v.var_type())];
+            let vr = v.value_reference as usize;
+            if t.len() <= vr {
+                t.resize(vr + 1, None);
+            }
+            t[vr] = Some(i as u16);
+        }
+        VrIndex { by_type }
+    }
+
+    fn get(&self, vt: VariableType, vr: u32) -> Option<usize> {
+        self.by_type[Self::slot(vt)].get(vr as usize).copied().flatten().map(usize::from)
     }
 }

@@ -106,6 +106,16 @@ fn initialized() -> (Instance<Counter>, Log) {
     (i, log)
 }
 
+fn real(i: &mut Instance<Counter>, vrs: &[u32]) -> Result<Vec<f64>, fmi_export::instance::Fail> {
+    let mut out = vec![0.0; vrs.len()];
+    i.get_real(vrs, &mut out).map(|_| out)
+}
+
+fn integer(i: &mut Instance<Counter>, vrs: &[u32]) -> Result<Vec<i32>, fmi_export::instance::Fail> {
+    let mut out = vec![0; vrs.len()];
+    i.get_integer(vrs, &mut out).map(|_| out)
+}
+
 /// Run a call through `finish`, as the binding does, returning its status.
 fn status<T>(i: &Instance<Counter>, r: Result<T, fmi_export::instance::Fail>) -> Status {
     i.finish("call", r)
@@ -123,7 +133,7 @@ fn calls_out_of_sequence_are_refused_and_logged() {
     assert_eq!(status(&i, r), Status::Error);
     assert!(log.last().contains("not allowed in phase Instantiated"), "{}", log.last());
     assert_eq!(i.phase(), Phase::Instantiated, "a refused call changes nothing");
-    let r = i.get_real(&[4]);
+    let r = real(&mut i, &[4]);
     assert_eq!(status(&i, r), Status::Error);
     let r = i.exit_initialization_mode();
     assert_eq!(status(&i, r), Status::Error);
@@ -146,14 +156,14 @@ fn non_finite_values_are_refused_and_nothing_is_applied() {
         assert_eq!(status(&i, r), Status::Error);
         assert!(log.last().contains("is not finite"), "{}", log.last());
     }
-    assert_eq!(i.get_real(&[3, 2]).unwrap(), vec![1.0, 0.5], "the valid first value was not applied either");
+    assert_eq!(real(&mut i, &[3, 2]).unwrap(), vec![1.0, 0.5], "the valid first value was not applied either");
 }
 
 #[test]
 fn unknown_and_wrong_type_value_references_are_refused() {
     let (mut i, log) = initialized();
-    assert!(i.get_real(&[99]).is_err());
-    let r = i.get_integer(&[4]); // y is Real
+    assert!(real(&mut i, &[99]).is_err());
+    let r = integer(&mut i, &[4]); // y is Real
     assert_eq!(status(&i, r), Status::Error);
     assert!(log.last().contains("no Integer variable has value reference 4"), "{}", log.last());
     assert!(i.set_real(&[4], &[1.0]).is_err(), "outputs cannot be set");
@@ -163,10 +173,10 @@ fn unknown_and_wrong_type_value_references_are_refused() {
 fn outputs_follow_inputs_before_the_step() {
     let (mut i, _) = initialized();
     i.set_real(&[3], &[3.0]).unwrap();
-    assert_eq!(i.get_real(&[4]).unwrap(), vec![6.0], "y = gain·u at the current point");
+    assert_eq!(real(&mut i, &[4]).unwrap(), vec![6.0], "y = gain·u at the current point");
     i.do_step(0.0, 0.1).unwrap();
-    assert_eq!(i.get_real(&[4]).unwrap(), vec![6.5]);
-    assert_eq!(i.get_integer(&[5]).unwrap(), vec![1]);
+    assert_eq!(real(&mut i, &[4]).unwrap(), vec![6.5]);
+    assert_eq!(integer(&mut i, &[5]).unwrap(), vec![1]);
 }
 
 #[test]
@@ -178,7 +188,7 @@ fn fixed_parameters_only_before_step_mode_tunable_any_time() {
     i.exit_initialization_mode().unwrap();
     assert!(i.set_real(&[1], &[5.0]).is_err(), "fixed parameter in step mode");
     i.set_real(&[2], &[1.5]).unwrap();
-    assert_eq!(i.get_real(&[1, 2]).unwrap(), vec![3.0, 1.5]);
+    assert_eq!(real(&mut i, &[1, 2]).unwrap(), vec![3.0, 1.5]);
 }
 
 #[test]
@@ -216,12 +226,12 @@ fn model_failure_moves_to_error_and_reset_recovers() {
     assert_eq!(status(&i, r), Status::Error);
     assert!(log.last().contains("step from t = 0 s failed: input u = 1000 too large"), "{}", log.last());
     assert_eq!(i.phase(), Phase::Error);
-    assert_eq!(i.get_integer(&[5]).unwrap(), vec![0], "getters still answer in the error phase");
+    assert_eq!(integer(&mut i, &[5]).unwrap(), vec![0], "getters still answer in the error phase");
     assert!(i.do_step(0.0, 0.1).is_err());
     i.reset().unwrap();
     assert_eq!(i.phase(), Phase::Instantiated);
     i.enter_initialization_mode().unwrap();
-    assert_eq!(i.get_real(&[3]).unwrap(), vec![0.0], "reset restores start values");
+    assert_eq!(real(&mut i, &[3]).unwrap(), vec![0.0], "reset restores start values");
 }
 
 #[test]
@@ -247,7 +257,7 @@ fn snapshot_restores_and_serialization_round_trips_exactly() {
         i.set_real(&[2], &[t / 3.0]).unwrap();
         i.do_step(t, 0.1).unwrap();
         t += 0.1;
-        first.push(i.get_real(&[4]).unwrap()[0]);
+        first.push(real(&mut i, &[4]).unwrap()[0]);
     }
     for restored in [snap.clone(), i.deserialize_state(&bytes).unwrap()] {
         i.restore(&restored).unwrap();
@@ -257,7 +267,7 @@ fn snapshot_restores_and_serialization_round_trips_exactly() {
             i.set_real(&[2], &[t / 3.0]).unwrap();
             i.do_step(t, 0.1).unwrap();
             t += 0.1;
-            again.push(i.get_real(&[4]).unwrap()[0]);
+            again.push(real(&mut i, &[4]).unwrap()[0]);
         }
         assert_eq!(first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), again.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
     }

@@ -266,27 +266,23 @@ pub unsafe fn simple_call<M: FmuModel>(
     unsafe { with_instance::<M>(c, call, body) }
 }
 
-/// Getters for the three numeric types: `conv` turns a model value into C.
+/// Getters for the three numeric types, reading straight into the master's
+/// array (Real, Integer) or through a small conversion (Boolean).
 ///
 /// # Safety
 /// `vr` holds `n` value references and `out` has room for `n` values.
-unsafe fn get_numeric<M: FmuModel, T, C: Copy>(
+unsafe fn get_into<M: FmuModel, C>(
     c: Fmi2Component,
     call: &'static str,
     vr: *const Fmi2ValueReference,
     n: size_t,
     out: *mut C,
-    get: fn(&mut Instance<M>, &[u32]) -> CallResult<Vec<T>>,
-    conv: fn(T) -> C,
+    get: impl FnOnce(&mut Instance<M>, &[u32], &mut [C]) -> CallResult,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| {
         // SAFETY: arrays of length `n` by this function's contract.
         let (vrs, out) = unsafe { (slice_in(vr, n, "vr")?, slice_out(out, n, "value")?) };
-        let values = get(inst, vrs)?;
-        for (o, v) in out.iter_mut().zip(values) {
-            *o = conv(v);
-        }
-        Ok(())
+        get(inst, vrs, out)
     };
     // SAFETY: contract of this function.
     unsafe { with_instance::<M>(c, call, body) }
@@ -296,14 +292,14 @@ unsafe fn get_numeric<M: FmuModel, T, C: Copy>(
 /// As `fmi2GetReal`.
 pub unsafe fn get_real<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: size_t, v: *mut Fmi2Real) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_numeric::<M, f64, f64>(c, "fmi2GetReal", vr, n, v, Instance::get_real, |x| x) }
+    unsafe { get_into::<M, f64>(c, "fmi2GetReal", vr, n, v, |i, vrs, out| i.get_real(vrs, out)) }
 }
 
 /// # Safety
 /// As `fmi2GetInteger`.
 pub unsafe fn get_integer<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: size_t, v: *mut Fmi2Integer) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { get_numeric::<M, i32, i32>(c, "fmi2GetInteger", vr, n, v, Instance::get_integer, |x| x) }
+    unsafe { get_into::<M, i32>(c, "fmi2GetInteger", vr, n, v, |i, vrs, out| i.get_integer(vrs, out)) }
 }
 
 /// # Safety
@@ -311,8 +307,13 @@ pub unsafe fn get_integer<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueRef
 pub unsafe fn get_boolean<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: size_t, v: *mut Fmi2Boolean) -> Fmi2Status {
     // SAFETY: forwarded contract.
     unsafe {
-        get_numeric::<M, bool, Fmi2Boolean>(c, "fmi2GetBoolean", vr, n, v, Instance::get_boolean, |b| {
-            if b { FMI2_TRUE } else { FMI2_FALSE }
+        get_into::<M, Fmi2Boolean>(c, "fmi2GetBoolean", vr, n, v, |i, vrs, out| {
+            let mut b = vec![false; vrs.len()];
+            i.get_boolean(vrs, &mut b)?;
+            for (o, b) in out.iter_mut().zip(b) {
+                *o = if b { FMI2_TRUE } else { FMI2_FALSE };
+            }
+            Ok(())
         })
     }
 }
@@ -335,24 +336,22 @@ pub unsafe fn get_string<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueRefe
     unsafe { with_instance::<M>(c, "fmi2GetString", body) }
 }
 
-/// Setters for the three numeric types: `conv` turns a C value into Rust.
+/// Setters for the three numeric types, reading the master's array in place.
 ///
 /// # Safety
 /// `vr` and `values` hold `n` elements each.
-unsafe fn set_numeric<M: FmuModel, T, C: Copy>(
+unsafe fn set_from<M: FmuModel, C>(
     c: Fmi2Component,
     call: &'static str,
     vr: *const Fmi2ValueReference,
     n: size_t,
     values: *const C,
-    set: fn(&mut Instance<M>, &[u32], &[T]) -> CallResult,
-    conv: fn(C) -> T,
+    set: impl FnOnce(&mut Instance<M>, &[u32], &[C]) -> CallResult,
 ) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| {
         // SAFETY: arrays of length `n` by this function's contract.
         let (vrs, values) = unsafe { (slice_in(vr, n, "vr")?, slice_in(values, n, "value")?) };
-        let values: Vec<T> = values.iter().map(|&x| conv(x)).collect();
-        set(inst, vrs, &values)
+        set(inst, vrs, values)
     };
     // SAFETY: contract of this function.
     unsafe { with_instance::<M>(c, call, body) }
@@ -362,21 +361,26 @@ unsafe fn set_numeric<M: FmuModel, T, C: Copy>(
 /// As `fmi2SetReal`.
 pub unsafe fn set_real<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: size_t, v: *const Fmi2Real) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { set_numeric::<M, f64, f64>(c, "fmi2SetReal", vr, n, v, Instance::set_real, |x| x) }
+    unsafe { set_from::<M, f64>(c, "fmi2SetReal", vr, n, v, |i, vrs, v| i.set_real(vrs, v)) }
 }
 
 /// # Safety
 /// As `fmi2SetInteger`.
 pub unsafe fn set_integer<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: size_t, v: *const Fmi2Integer) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { set_numeric::<M, i32, i32>(c, "fmi2SetInteger", vr, n, v, Instance::set_integer, |x| x) }
+    unsafe { set_from::<M, i32>(c, "fmi2SetInteger", vr, n, v, |i, vrs, v| i.set_integer(vrs, v)) }
 }
 
 /// # Safety
 /// As `fmi2SetBoolean`.
 pub unsafe fn set_boolean<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueReference, n: size_t, v: *const Fmi2Boolean) -> Fmi2Status {
     // SAFETY: forwarded contract.
-    unsafe { set_numeric::<M, bool, Fmi2Boolean>(c, "fmi2SetBoolean", vr, n, v, Instance::set_boolean, |b| b != FMI2_FALSE) }
+    unsafe {
+        set_from::<M, Fmi2Boolean>(c, "fmi2SetBoolean", vr, n, v, |i, vrs, v| {
+            let b: Vec<bool> = v.iter().map(|&x| x != FMI2_FALSE).collect();
+            i.set_boolean(vrs, &b)
+        })
+    }
 }
 
 /// # Safety
