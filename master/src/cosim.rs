@@ -1,0 +1,228 @@
+//! The fixed-step co-simulation loop. At each communication point t_k the
+//! values cross the connections in dependency order (so the autopilot's τ_k
+//! is computed from the plant's state at t_k), the row is recorded, the stop
+//! condition is checked, then every FMU steps over [t_k, t_k + H].
+
+use crate::fmu::VarType;
+use crate::record::{CsvSink, Trace};
+use crate::schedule::{plan, Batch};
+use crate::system::System;
+use anyhow::Result;
+use std::collections::BTreeMap;
+
+/// How a run ended. `error` holds the failure of an FMU, if any; the trace
+/// then has every row computed before it.
+pub struct Outcome {
+    pub trace: Trace,
+    pub stopped_by_condition: bool,
+    pub t_end: f64,
+    pub steps: usize,
+    pub error: Option<anyhow::Error>,
+    /// Real parameters of every instance after initialization, by
+    /// `instance.name` (the "true values" for the summary).
+    pub parameters: BTreeMap<String, f64>,
+}
+
+/// What to read from one FMU for a row, per type, and where it goes.
+struct RecordGroup {
+    fmu: usize,
+    ty: VarType,
+    vrs: Vec<u32>,
+    columns: Vec<usize>,
+}
+
+fn record_groups(sys: &System) -> Vec<RecordGroup> {
+    let mut groups: Vec<RecordGroup> = Vec::new();
+    for (col, p) in sys.record.iter().enumerate() {
+        match groups.iter_mut().find(|g| g.fmu == p.fmu && g.ty == p.var.ty) {
+            Some(g) => {
+                g.vrs.push(p.var.vr);
+                g.columns.push(col + 1);
+            }
+            None => groups.push(RecordGroup { fmu: p.fmu, ty: p.var.ty, vrs: vec![p.var.vr], columns: vec![col + 1] }),
+        }
+    }
+    groups
+}
+
+/// Set parameters, then set up, enter and exit initialization mode.
+pub fn initialize(sys: &mut System) -> Result<BTreeMap<String, f64>> {
+    for (port, value) in sys.parameters.clone() {
+        sys.fmus[port.fmu].set_value(&port.var, &value)?;
+    }
+    let (start, stop) = (sys.start_time, sys.stop_time);
+    for f in &mut sys.fmus {
+        f.setup(start, stop)?;
+    }
+    for f in &mut sys.fmus {
+        f.exit_initialization()?;
+    }
+    let mut params = BTreeMap::new();
+    for f in &mut sys.fmus {
+        let reals: Vec<_> = f
+            .vars
+            .iter()
+            .filter(|v| v.ty == VarType::Real && v.causality == fmi::fmi2::schema::Causality::Parameter)
+            .map(|v| (v.name.clone(), v.vr))
+            .collect();
+        let vrs: Vec<u32> = reals.iter().map(|r| r.1).collect();
+        let mut values = vec![0.0; vrs.len()];
+        f.get_real(&vrs, &mut values)?;
+        for ((name, _), v) in reals.into_iter().zip(values) {
+            params.insert(format!("{}.{name}", f.name), v);
+        }
+    }
+    Ok(params)
+}
+
+/// Move values along the connections, in the planned order.
+fn transfer(sys: &mut System, batches: &[Batch], real: &mut [f64], int: &mut [i32]) -> Result<()> {
+    for b in batches {
+        let n = b.src_vrs.len();
+        match b.ty {
+            VarType::Real => {
+                sys.fmus[b.src].get_real(&b.src_vrs, &mut real[..n])?;
+                sys.fmus[b.dst].set_real(&b.dst_vrs, &real[..n])?;
+            }
+            VarType::Integer => {
+                sys.fmus[b.src].get_integer(&b.src_vrs, &mut int[..n])?;
+                sys.fmus[b.dst].set_integer(&b.dst_vrs, &int[..n])?;
+            }
+            VarType::Boolean => {
+                sys.fmus[b.src].get_boolean(&b.src_vrs, &mut int[..n])?;
+                sys.fmus[b.dst].set_boolean(&b.dst_vrs, &int[..n])?;
+            }
+            VarType::String => anyhow::bail!("String connections are not supported"),
+        }
+    }
+    Ok(())
+}
+
+fn read_row(sys: &mut System, groups: &[RecordGroup], row: &mut [f64], real: &mut [f64], int: &mut [i32]) -> Result<()> {
+    for g in groups {
+        let n = g.vrs.len();
+        let f = &mut sys.fmus[g.fmu];
+        match g.ty {
+            VarType::Real => {
+                f.get_real(&g.vrs, &mut real[..n])?;
+                for (c, v) in g.columns.iter().zip(&real[..n]) {
+                    row[*c] = *v;
+                }
+            }
+            VarType::Integer | VarType::Boolean => {
+                if g.ty == VarType::Integer {
+                    f.get_integer(&g.vrs, &mut int[..n])?;
+                } else {
+                    f.get_boolean(&g.vrs, &mut int[..n])?;
+                }
+                for (c, v) in g.columns.iter().zip(&int[..n]) {
+                    row[*c] = *v as f64;
+                }
+            }
+            VarType::String => {}
+        }
+    }
+    Ok(())
+}
+
+/// Initialize and run to the stop condition or the stop time.
+pub fn run(sys: &mut System, mut sink: Option<&mut CsvSink>, progress: Option<&indicatif::ProgressBar>) -> Result<Outcome> {
+    let batches = plan(sys)?;
+    let parameters = initialize(sys)?;
+    let mut columns = vec!["time".to_string()];
+    columns.extend(sys.record.iter().map(|p| sys.port_name(p)));
+    let groups = record_groups(sys);
+    let stop_col = sys.stop_when.as_ref().and_then(|s| {
+        sys.record.iter().position(|p| p.fmu == s.fmu && p.var.vr == s.var.vr && p.var.ty == s.var.ty).map(|i| i + 1)
+    });
+    let widest = sys.fmus.iter().map(|f| f.vars.len()).max().unwrap_or(0);
+    let (mut real, mut int) = (vec![0.0; widest], vec![0i32; widest]);
+    let mut trace = Trace::new(columns);
+    let (h, t0) = (sys.step, sys.start_time);
+    let n_max = ((sys.stop_time - t0) / h).round() as usize;
+    let outcome = |trace, stopped, t_end, steps, error| Outcome {
+        trace,
+        stopped_by_condition: stopped,
+        t_end,
+        steps,
+        error,
+        parameters: parameters.clone(),
+    };
+    for k in 0..=n_max {
+        let t = t0 + k as f64 * h;
+        let mut row = vec![0.0; trace.columns.len()];
+        row[0] = t;
+        let step = (|| -> Result<bool> {
+            transfer(sys, &batches, &mut real, &mut int)?;
+            read_row(sys, &groups, &mut row, &mut real, &mut int)?;
+            let stop = match (&sys.stop_when, stop_col) {
+                (None, _) => false,
+                (Some(_), Some(c)) => row[c] != 0.0,
+                (Some(s), None) => {
+                    let (f, vr) = (s.fmu, [s.var.vr]);
+                    sys.fmus[f].get_boolean(&vr, &mut int[..1])?;
+                    int[0] != 0
+                }
+            };
+            Ok(stop)
+        })();
+        let stop = match step {
+            Ok(stop) => stop,
+            Err(e) => return Ok(outcome(trace, false, t, k, Some(e))),
+        };
+        if let Some(s) = sink.as_deref_mut() {
+            s.row(&row)?;
+        }
+        trace.rows.push(row);
+        if stop || k == n_max {
+            if let Some(s) = sink.as_deref_mut() {
+                s.flush()?;
+            }
+            for f in &mut sys.fmus {
+                f.terminate();
+            }
+            return Ok(outcome(trace, stop, t, k, None));
+        }
+        for f in &mut sys.fmus {
+            if let Err(e) = f.do_step(t, h) {
+                if let Some(s) = sink.as_deref_mut() {
+                    s.flush()?;
+                }
+                return Ok(outcome(trace, false, t, k, Some(e)));
+            }
+        }
+        if let Some(p) = progress {
+            if k % 1000 == 0 {
+                p.set_position(k as u64);
+            }
+        }
+    }
+    unreachable!("the loop returns at k = n_max")
+}
+
+/// The loop without recording, for the benchmark: transfers, the stop
+/// check, the steps. Returns the number of steps taken.
+pub fn run_bare(sys: &mut System, batches: &[Batch]) -> Result<usize> {
+    let widest = sys.fmus.iter().map(|f| f.vars.len()).max().unwrap_or(0);
+    let (mut real, mut int) = (vec![0.0; widest], vec![0i32; widest]);
+    let (h, t0) = (sys.step, sys.start_time);
+    let n_max = ((sys.stop_time - t0) / h).round() as usize;
+    let stop = sys.stop_when.as_ref().map(|s| (s.fmu, [s.var.vr]));
+    for k in 0..=n_max {
+        let t = t0 + k as f64 * h;
+        transfer(sys, batches, &mut real, &mut int)?;
+        if let Some((f, vr)) = &stop {
+            sys.fmus[*f].get_boolean(vr, &mut int[..1])?;
+            if int[0] != 0 {
+                return Ok(k);
+            }
+        }
+        if k == n_max {
+            return Ok(k);
+        }
+        for f in &mut sys.fmus {
+            f.do_step(t, h)?;
+        }
+    }
+    Ok(n_max)
+}

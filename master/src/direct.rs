@@ -1,0 +1,49 @@
+//! The paper mission with the two model crates called directly, no FMI in
+//! between: the reference for the end-to-end test and the benchmark. It
+//! follows the master's loop exactly, including the clocks the FMUs see
+//! (each FMU's time after a step is t_k + H, as the FMI layer keeps it).
+
+use fmu_autopilot::{Autopilot, AutopilotConfig, Measurement};
+use fmu_plant::{Plant, PlantParams, Vector3, Vector6};
+
+/// One row per communication point: time, η (6), ν (6), τ_X τ_Z τ_N,
+/// x_d y_d z_d ψ_d, the six estimates, way-point index, mission complete.
+pub fn run(plant: PlantParams, config: AutopilotConfig, h: f64, stop_time: f64, mut record: impl FnMut(&[f64])) -> (bool, f64) {
+    let mut plant = Plant::new(plant);
+    let mut ap = Autopilot::new(config);
+    let n_max = (stop_time / h).round() as usize;
+    let mut events = Vec::new();
+    let mut row = [0.0; 30];
+    for k in 0..=n_max {
+        let t = k as f64 * h;
+        let t_model = if k == 0 { 0.0 } else { (k - 1) as f64 * h + h };
+        let m = Measurement { eta: plant.eta, nu: plant.nu };
+        events.clear();
+        let c = ap.command(t_model, &m, &mut events);
+        row[0] = t;
+        row[1..7].copy_from_slice(plant.eta.as_slice());
+        row[7..13].copy_from_slice(plant.nu.as_slice());
+        row[13..16].copy_from_slice(&c.tau());
+        row[16..19].copy_from_slice(c.reference.pos.as_slice());
+        row[19] = c.reference.psi;
+        row[20..26].copy_from_slice(&ap.estimates());
+        row[26] = ap.waypoint_index() as f64;
+        row[27] = ap.mission_complete() as u8 as f64;
+        record(&row[..28]);
+        if ap.mission_complete() || k == n_max {
+            return (ap.mission_complete(), t);
+        }
+        ap.step(&c, h);
+        let tau = Vector6::new(c.surge.tau, 0.0, c.heave.tau, 0.0, 0.0, c.yaw.tau);
+        plant.step(h, &tau, &Vector3::zeros()).expect("the paper mission stays integrable");
+    }
+    unreachable!()
+}
+
+/// Column names of [`run`]'s rows, as the master names them.
+pub const COLUMNS: [&str; 28] = [
+    "time", "plant.x", "plant.y", "plant.z", "plant.phi", "plant.theta", "plant.psi", "plant.u", "plant.v", "plant.w",
+    "plant.p", "plant.q", "plant.r", "autopilot.tau_X", "autopilot.tau_Z", "autopilot.tau_N", "autopilot.x_d",
+    "autopilot.y_d", "autopilot.z_d", "autopilot.psi_d", "autopilot.m_x_hat", "autopilot.d_x_hat", "autopilot.m_z_hat",
+    "autopilot.d_z_hat", "autopilot.m_N_hat", "autopilot.d_N_hat", "autopilot.waypoint_index", "autopilot.mission_complete",
+];

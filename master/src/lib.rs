@@ -1,0 +1,72 @@
+//! The co-simulation master: loads `.fmu` files with the `fmi` crate,
+//! connects them as a system file says, steps them at a fixed
+//! communication step and writes results, a summary and the paper's plots.
+//!
+//! * [`system`]: the TOML system description, checked against the FMUs;
+//! * [`fmu`]: one FMU instance, variables by name;
+//! * [`schedule`]: the order of the transfers (feedthrough, algebraic loops);
+//! * [`cosim`]: the stepping loop;
+//! * [`record`], [`summary`], [`plots`]: what a run leaves on disk;
+//! * [`direct`]: the same mission without FMI, for tests and the benchmark;
+//! * [`simulate`]: one FMU driven by an input CSV;
+//! * [`bench`]: FMI against direct calls, side by side.
+
+pub mod bench;
+pub mod capture;
+pub mod cosim;
+pub mod direct;
+pub mod fmu;
+pub mod plots;
+pub mod record;
+pub mod schedule;
+pub mod simulate;
+pub mod summary;
+pub mod system;
+
+use anyhow::{Context, Result};
+use std::path::{Path, PathBuf};
+
+/// What `run` leaves on disk.
+pub struct RunFiles {
+    pub csv: PathBuf,
+    pub summary: PathBuf,
+    pub plots: Vec<PathBuf>,
+}
+
+/// Load a system, run it, write `results.csv` (as it goes), `summary.json`
+/// and the plots into `out`. An FMU failure still writes the rows and the
+/// summary, then returns the error.
+pub fn run_system(system_file: &Path, out: &Path, plots: bool, progress: bool) -> Result<(summary::Summary, RunFiles)> {
+    let mut sys = system::System::load(system_file)?;
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let csv = out.join("results.csv");
+    let mut columns = vec!["time".to_string()];
+    columns.extend(sys.record.iter().map(|p| sys.port_name(p)));
+    let mut sink = record::CsvSink::create(&csv, &columns)?;
+    let bar = progress.then(|| {
+        let n = ((sys.stop_time - sys.start_time) / sys.step).round() as u64;
+        let bar = indicatif::ProgressBar::new(n);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {elapsed} {msg}")
+                .expect("valid template"),
+        );
+        bar
+    });
+    let outcome = cosim::run(&mut sys, Some(&mut sink), bar.as_ref())?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    drop(sink);
+    let summary = summary::summarize(&system_file.display().to_string(), &outcome);
+    let summary_path = out.join("summary.json");
+    std::fs::write(&summary_path, serde_json::to_string_pretty(&summary)? + "\n")
+        .with_context(|| format!("{}: cannot write", summary_path.display()))?;
+    let mut files = RunFiles { csv, summary: summary_path, plots: Vec::new() };
+    if let Some(e) = outcome.error {
+        return Err(e.context(format!("run stopped at t = {} s; {} rows kept in {}", outcome.t_end, outcome.trace.rows.len(), files.csv.display())));
+    }
+    if plots {
+        files.plots = plots::write_all(out, &outcome)?;
+    }
+    Ok((summary, files))
+}

@@ -1,0 +1,112 @@
+//! `simulate`: one FMU alone, inputs from a CSV, outputs to a CSV, like
+//! `fmpy simulate`. Input rows hold from their time on; at a repeated time
+//! the later row applies (fmpy's convention at a discontinuity).
+
+use crate::fmu::{Fmu, Value, VarType};
+use anyhow::{anyhow, bail, Context, Result};
+use fmi::fmi2::schema::Causality;
+use std::io::Write;
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The FMU to simulate
+    fmu: PathBuf,
+    /// Input table: a `time` column and columns named like the FMU's inputs
+    #[arg(long)]
+    input: Option<PathBuf>,
+    /// Stop time (s)
+    #[arg(long, default_value_t = 10.0)]
+    stop_time: f64,
+    /// Communication step (s)
+    #[arg(long, default_value_t = 0.01)]
+    step: f64,
+    /// Set a parameter or input start value: name=value (repeatable)
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+    /// Output CSV [default: standard output]
+    #[arg(long)]
+    out: Option<PathBuf>,
+}
+
+struct InputTable {
+    times: Vec<f64>,
+    columns: Vec<(u32, String)>,
+    rows: Vec<Vec<f64>>,
+}
+
+fn read_inputs(path: &PathBuf, fmu: &Fmu) -> Result<InputTable> {
+    let mut r = csv::Reader::from_path(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let headers = r.headers().with_context(|| format!("{}: header", path.display()))?.clone();
+    if headers.get(0).map(str::trim) != Some("time") {
+        bail!("{}:1: the first column must be `time`", path.display());
+    }
+    let mut columns = Vec::new();
+    for h in headers.iter().skip(1) {
+        let v = fmu.var(h.trim()).ok_or_else(|| anyhow!("{}:1: the FMU has no variable `{}`", path.display(), h.trim()))?;
+        if v.causality != Causality::Input || v.ty != VarType::Real {
+            bail!("{}:1: `{}` is not a Real input", path.display(), v.name);
+        }
+        columns.push((v.vr, v.name.clone()));
+    }
+    let (mut times, mut rows) = (Vec::new(), Vec::new());
+    for (i, rec) in r.records().enumerate() {
+        let line = i + 2;
+        let rec = rec.with_context(|| format!("{}:{line}", path.display()))?;
+        let mut values = rec
+            .iter()
+            .map(|x| x.trim().parse::<f64>().map_err(|e| anyhow!("{}:{line}: `{x}`: {e}", path.display())))
+            .collect::<Result<Vec<_>>>()?;
+        if values.len() != columns.len() + 1 {
+            bail!("{}:{line}: {} values, expected {}", path.display(), values.len(), columns.len() + 1);
+        }
+        times.push(values.remove(0));
+        rows.push(values);
+    }
+    Ok(InputTable { times, columns, rows })
+}
+
+pub fn main(args: Args) -> Result<()> {
+    let mut fmu = Fmu::load(&args.fmu, "instance")?;
+    for kv in &args.set {
+        let (k, v) = kv.split_once('=').ok_or_else(|| anyhow!("--set `{kv}` is not NAME=VALUE"))?;
+        let var = fmu.var(k).ok_or_else(|| anyhow!("--set: the FMU has no variable `{k}`"))?.clone();
+        let value = match var.ty {
+            VarType::Real => Value::Real(v.parse().map_err(|e| anyhow!("--set {k}: {e}"))?),
+            VarType::Integer => Value::Integer(v.parse().map_err(|e| anyhow!("--set {k}: {e}"))?),
+            VarType::Boolean => Value::Boolean(v.parse().map_err(|e| anyhow!("--set {k}: {e}"))?),
+            VarType::String => Value::String(v.to_string()),
+        };
+        fmu.set_value(&var, &value)?;
+    }
+    let inputs = args.input.as_ref().map(|p| read_inputs(p, &fmu)).transpose()?;
+    fmu.setup(0.0, args.stop_time)?;
+    fmu.exit_initialization()?;
+    let outputs: Vec<_> = fmu.outputs().filter(|v| v.ty == VarType::Real).cloned().collect();
+    let vrs: Vec<u32> = outputs.iter().map(|v| v.vr).collect();
+    let mut out: Box<dyn Write> = match &args.out {
+        Some(p) => Box::new(std::io::BufWriter::new(std::fs::File::create(p).with_context(|| format!("{}: cannot create", p.display()))?)),
+        None => Box::new(std::io::BufWriter::new(std::io::stdout().lock())),
+    };
+    writeln!(out, "time,{}", outputs.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(","))?;
+    let n = (args.stop_time / args.step).round() as usize;
+    let mut values = vec![0.0; vrs.len()];
+    for k in 0..=n {
+        let t = k as f64 * args.step;
+        if let Some(table) = &inputs {
+            let eps = 1e-9 * t.abs().max(1.0);
+            if let Some(i) = table.times.iter().rposition(|&ti| ti <= t + eps) {
+                let in_vrs: Vec<u32> = table.columns.iter().map(|c| c.0).collect();
+                fmu.set_real(&in_vrs, &table.rows[i])?;
+            }
+        }
+        fmu.get_real(&vrs, &mut values)?;
+        writeln!(out, "{t:?},{}", values.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","))?;
+        if k < n {
+            fmu.do_step(t, args.step)?;
+        }
+    }
+    out.flush()?;
+    fmu.terminate();
+    Ok(())
+}

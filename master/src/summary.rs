@@ -1,0 +1,178 @@
+//! The mission summary: completion, way-points, tracking errors, command
+//! peaks, final estimates beside the true values. Columns are found by the
+//! spec's variable names (`*.x_d`, `*.tau_X`, `*.m_x_hat`, ...).
+
+use crate::cosim::Outcome;
+use crate::record::Trace;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+#[derive(Serialize, Debug, Clone, Copy)]
+pub struct Stats {
+    pub rms: f64,
+    pub max: f64,
+}
+
+#[derive(Serialize, Debug)]
+pub struct Estimate {
+    pub name: String,
+    pub initial: f64,
+    #[serde(rename = "final")]
+    pub final_value: f64,
+    #[serde(rename = "true")]
+    pub true_value: Option<f64>,
+}
+
+#[derive(Serialize, Debug)]
+pub struct Summary {
+    pub system: String,
+    pub completed: bool,
+    pub completion_time: Option<f64>,
+    pub end_time: f64,
+    pub steps: usize,
+    pub error: Option<String>,
+    pub waypoints_reached: usize,
+    /// (way-point index, time reached)
+    pub waypoint_times: Vec<(usize, f64)>,
+    /// |p − p_d| in metres.
+    pub tracking_error: Option<Stats>,
+    /// |wrap(ψ − ψ_d)| in radians.
+    pub heading_error: Option<Stats>,
+    pub max_abs_tau: BTreeMap<String, f64>,
+    pub estimates: Vec<Estimate>,
+}
+
+/// The plant parameter each estimate approximates.
+const ESTIMATES: [(&str, &str); 6] = [
+    ("m_x_hat", "m_x"),
+    ("d_x_hat", "d_quad_x"),
+    ("m_z_hat", "m_z"),
+    ("d_z_hat", "d_quad_z"),
+    ("m_N_hat", "m_N"),
+    ("d_N_hat", "d_quad_N"),
+];
+
+fn stats(values: impl Iterator<Item = f64>) -> Option<Stats> {
+    let (mut n, mut sq, mut max) = (0usize, 0.0, 0.0f64);
+    for v in values {
+        n += 1;
+        sq += v * v;
+        max = max.max(v.abs());
+    }
+    (n > 0).then(|| Stats { rms: (sq / n as f64).sqrt(), max })
+}
+
+fn wrap(a: f64) -> f64 {
+    use std::f64::consts::PI;
+    a - 2.0 * PI * ((a + PI) / (2.0 * PI)).floor()
+}
+
+/// Columns of the vehicle's position: `inst.x` where another instance has `x_d`.
+fn position_columns(t: &Trace) -> Option<[usize; 4]> {
+    let xd = t.column_ending("x_d")?;
+    let ap = t.columns[xd].split('.').next()?.to_string();
+    let plant = t.columns.iter().find(|c| c.ends_with(".x") && !c.starts_with(&format!("{ap}.")))?;
+    let p = plant.split('.').next()?.to_string();
+    Some([t.column(&format!("{p}.x"))?, t.column(&format!("{p}.y"))?, t.column(&format!("{p}.z"))?, t.column(&format!("{p}.psi"))?])
+}
+
+pub fn summarize(system: &str, o: &Outcome) -> Summary {
+    let t = &o.trace;
+    let mut waypoint_times = Vec::new();
+    if let Some(c) = t.column_ending("waypoint_index") {
+        let mut last = t.rows.first().map_or(1.0, |r| r[c]);
+        for r in &t.rows {
+            if r[c] != last {
+                waypoint_times.push((last as usize, r[0]));
+                last = r[c];
+            }
+        }
+        if o.stopped_by_condition {
+            waypoint_times.push((last as usize, o.t_end));
+        }
+    }
+    let (tracking_error, heading_error) = match (position_columns(t), t.column_ending("x_d")) {
+        (Some([x, y, z, psi]), Some(xd)) => {
+            let (yd, zd, psid) = (xd + 1, xd + 2, xd + 3); // x_d y_d z_d psi_d are adjacent outputs
+            let named = |i: usize, n: &str| t.columns[i].ends_with(n);
+            if named(yd, "y_d") && named(zd, "z_d") && named(psid, "psi_d") {
+                (
+                    stats(t.rows.iter().map(|r| ((r[x] - r[xd]).powi(2) + (r[y] - r[yd]).powi(2) + (r[z] - r[zd]).powi(2)).sqrt())),
+                    stats(t.rows.iter().map(|r| wrap(r[psi] - r[psid]))),
+                )
+            } else {
+                (None, None)
+            }
+        }
+        _ => (None, None),
+    };
+    let mut max_abs_tau = BTreeMap::new();
+    for dof in ["tau_X", "tau_Z", "tau_N"] {
+        if let Some(c) = t.column_ending(dof) {
+            if let Some(s) = stats(t.series(c)) {
+                max_abs_tau.insert(dof.to_string(), s.max);
+            }
+        }
+    }
+    let estimates = ESTIMATES
+        .iter()
+        .filter_map(|(est, truth)| {
+            let c = t.column_ending(est)?;
+            Some(Estimate {
+                name: est.to_string(),
+                initial: t.rows.first()?[c],
+                final_value: t.rows.last()?[c],
+                true_value: o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(truth)).map(|(_, v)| *v),
+            })
+        })
+        .collect();
+    Summary {
+        system: system.to_string(),
+        completed: o.stopped_by_condition,
+        completion_time: o.stopped_by_condition.then_some(o.t_end),
+        end_time: o.t_end,
+        steps: o.steps,
+        error: o.error.as_ref().map(|e| format!("{e:#}")),
+        waypoints_reached: waypoint_times.len(),
+        waypoint_times,
+        tracking_error,
+        heading_error,
+        max_abs_tau,
+        estimates,
+    }
+}
+
+impl Summary {
+    pub fn text(&self) -> String {
+        let mut s = String::new();
+        let _ = writeln!(s, "system: {}", self.system);
+        match (self.completed, &self.error) {
+            (true, _) => {
+                let _ = writeln!(s, "mission complete at t = {:.2} s ({} steps)", self.end_time, self.steps);
+            }
+            (false, Some(e)) => {
+                let _ = writeln!(s, "FAILED at t = {:.2} s: {e}", self.end_time);
+            }
+            (false, None) => {
+                let _ = writeln!(s, "not complete at the stop time t = {:.2} s", self.end_time);
+            }
+        }
+        let times: Vec<String> = self.waypoint_times.iter().map(|(i, t)| format!("{i}@{t:.2}s")).collect();
+        let _ = writeln!(s, "way-points reached: {} [{}]", self.waypoints_reached, times.join(", "));
+        if let Some(e) = self.tracking_error {
+            let _ = writeln!(s, "tracking error |p - p_d|: rms {:.4} m, max {:.4} m", e.rms, e.max);
+        }
+        if let Some(e) = self.heading_error {
+            let _ = writeln!(s, "heading error: rms {:.4} rad, max {:.4} rad", e.rms, e.max);
+        }
+        for (k, v) in &self.max_abs_tau {
+            let _ = writeln!(s, "max |{k}| = {v:.3}");
+        }
+        for e in &self.estimates {
+            let truth = e.true_value.map_or("?".into(), |v| format!("{v}"));
+            let _ = writeln!(s, "{:8} initial {:9.4}  final {:9.4}  true {truth}", e.name, e.initial, e.final_value);
+        }
+        s
+    }
+}
