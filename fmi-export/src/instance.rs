@@ -74,7 +74,7 @@ pub struct Instance<M: FmuModel> {
     time: f64,
     model: M,
     outputs_stale: bool,
-    index: VrIndex,
+    slots: Slots<M>,
     resource_dir: Option<PathBuf>,
     /// Keeps the strings returned by the last string get alive, as FMI
     /// requires, until the next one.
@@ -89,7 +89,7 @@ impl<M: FmuModel> Instance<M> {
         logging_on: bool,
         resource_dir: Option<PathBuf>,
     ) -> Self {
-        let index = VrIndex::new(M::VARIABLES);
+        let slots = Slots::new(M::VARIABLES);
         Instance {
             name: name.to_string(),
             guid,
@@ -101,7 +101,7 @@ impl<M: FmuModel> Instance<M> {
             time: 0.0,
             model: M::default(),
             outputs_stale: true,
-            index,
+            slots,
             resource_dir,
             string_buffer: Vec::new(),
         }
@@ -276,11 +276,8 @@ impl<M: FmuModel> Instance<M> {
 
     // ---- variables -------------------------------------------------------
 
-    fn lookup(&self, vt: VariableType, vr: u32) -> CallResult<&'static Variable<M>> {
-        match self.index.get(vt, vr) {
-            Some(i) => Ok(&M::VARIABLES[i]),
-            None => Err(Fail::error(format!("no {} variable has value reference {vr}", vt.as_str()))),
-        }
+    fn unknown(vt: VariableType, vr: u32) -> Fail {
+        Fail::error(format!("no {} variable has value reference {vr}", vt.as_str()))
     }
 
     fn log_events(&self, events: &Events) {
@@ -303,153 +300,114 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// Read `vrs` into `out` (same length), in the phases where getting is
-    /// allowed; no allocation on this hot path.
-    fn get_with<T>(
-        &mut self,
-        vt: VariableType,
-        vrs: &[u32],
-        out: &mut [T],
-        pick: impl Fn(&Access<M>, &M) -> T,
-    ) -> CallResult {
+    fn require_get(&mut self) -> CallResult {
         self.require(
             "get",
             &[Phase::InitializationMode, Phase::StepMode, Phase::Terminated, Phase::Error],
         )?;
-        self.refresh_outputs()?;
+        self.refresh_outputs()
+    }
+
+    /// Read `vrs` into `out` (same length) through the typed slots.
+    #[inline]
+    fn get_slots<T>(&mut self, vt: VariableType, pick: impl Fn(&Slots<M>) -> &SlotVec<M, T>, vrs: &[u32], out: &mut [T]) -> CallResult {
+        self.require_get()?;
+        let slots = pick(&self.slots);
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
-            *o = pick(&self.lookup(vt, vr)?.access, &self.model);
+            match slot(slots, vr) {
+                Some(s) => *o = (s.get)(&self.model),
+                None => return Err(Self::unknown(vt, vr)),
+            }
         }
         Ok(())
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.get_with(VariableType::Real, vrs, out, |a, m| match a {
-            Access::Real { get, .. } => get(m),
-            _ => unreachable!("indexed by type"),
-        })
+        self.get_slots(VariableType::Real, |s| &s.real, vrs, out)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        self.get_with(VariableType::Integer, vrs, out, |a, m| match a {
-            Access::Integer { get, .. } => get(m),
-            _ => unreachable!("indexed by type"),
-        })
+        self.get_slots(VariableType::Integer, |s| &s.integer, vrs, out)
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        self.get_with(VariableType::Boolean, vrs, out, |a, m| match a {
-            Access::Boolean { get, .. } => get(m),
-            _ => unreachable!("indexed by type"),
-        })
+        self.get_slots(VariableType::Boolean, |s| &s.boolean, vrs, out)
     }
 
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
-        let mut out = vec![String::new(); vrs.len()];
-        self.get_with(VariableType::String, vrs, &mut out, |a, m| match a {
-            Access::String { get, .. } => get(m),
-            _ => unreachable!("indexed by type"),
-        })?;
-        Ok(out)
+        self.require_get()?;
+        vrs.iter()
+            .map(|&vr| match self.slots.string.get(vr as usize).copied().flatten() {
+                Some((row, _, _)) => match &M::VARIABLES[row as usize].access {
+                    Access::String { get, .. } => Ok(get(&self.model)),
+                    _ => unreachable!("indexed by type"),
+                },
+                None => Err(Self::unknown(VariableType::String, vr)),
+            })
+            .collect()
     }
 
-    /// May `v` be set now? (FMI 2.0, 4.2.4: before and during initialization,
-    /// variables with a start value; in step mode, inputs and tunable
-    /// parameters.)
-    fn check_settable(&self, v: &Variable<M>) -> CallResult {
-        let ok = match self.phase {
-            Phase::Instantiated | Phase::InitializationMode => {
-                v.is_settable()
-                    && v.variability != Variability::Constant
-                    && (v.causality == Causality::Input
-                        || matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx)))
-            }
-            Phase::StepMode => {
-                v.causality == Causality::Input
-                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable)
-            }
+    /// May a variable with these flags be set in the current phase?
+    #[inline]
+    fn settable_now(&self, before_step: bool, in_step: bool) -> bool {
+        match self.phase {
+            Phase::Instantiated | Phase::InitializationMode => before_step,
+            Phase::StepMode => in_step,
             Phase::Terminated | Phase::Error => false,
-        };
-        if ok {
-            Ok(())
-        } else {
-            Err(Fail::error(format!(
-                "variable `{}` ({}, {}) cannot be set in phase {:?}",
-                v.name,
-                v.causality.as_str(),
-                v.variability.as_str(),
-                self.phase
-            )))
         }
+    }
+
+    fn not_settable(&self, row: u16) -> Fail {
+        let v = &M::VARIABLES[row as usize];
+        Fail::error(format!(
+            "variable `{}` ({}, {}) cannot be set in phase {:?}",
+            v.name,
+            v.causality.as_str(),
+            v.variability.as_str(),
+            self.phase
+        ))
     }
 
     /// Check every value first, then apply them all: a refused call changes
-    /// nothing. Two passes over the (cheap) index instead of a plan vector,
-    /// so the hot path does not allocate.
-    fn set_with<T: Copy>(
+    /// nothing. No allocation.
+    fn set_slots<T: Copy>(
         &mut self,
         vt: VariableType,
+        pick: impl Fn(&Slots<M>) -> &SlotVec<M, T>,
         vrs: &[u32],
         values: &[T],
-        setter: impl Fn(&Access<M>) -> Option<fn(&mut M, T)>,
-        check: impl Fn(&Variable<M>, T) -> CallResult,
+        valid: impl Fn(T) -> bool,
+        describe: impl Fn(T) -> String,
     ) -> CallResult {
+        let slots = pick(&self.slots);
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.lookup(vt, vr)?;
-            self.check_settable(v)?;
-            check(v, value)?;
+            let s = slot(slots, vr).ok_or_else(|| Self::unknown(vt, vr))?;
+            if !self.settable_now(s.before_step, s.in_step) {
+                return Err(self.not_settable(s.row));
+            }
+            if !valid(value) {
+                let name = M::VARIABLES[s.row as usize].name;
+                return Err(Fail::error(format!("value {} for `{name}` is not finite; refused", describe(value))));
+            }
         }
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.lookup(vt, vr)?;
-            setter(&v.access).expect("checked settable")(&mut self.model, value);
+            let s = slot(slots, vr).expect("checked above");
+            (s.set.expect("settable slots have a setter"))(&mut self.model, value);
         }
         self.outputs_stale = true;
         Ok(())
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        self.set_with(
-            VariableType::Real,
-            vrs,
-            values,
-            |a| match a {
-                Access::Real { set, .. } => *set,
-                _ => None,
-            },
-            |v, x| {
-                if x.is_finite() {
-                    Ok(())
-                } else {
-                    Err(Fail::error(format!("value {x} for `{}` is not finite; refused", v.name)))
-                }
-            },
-        )
+        self.set_slots(VariableType::Real, |s| &s.real, vrs, values, |x: f64| x.is_finite(), |x| x.to_string())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
-        self.set_with(
-            VariableType::Integer,
-            vrs,
-            values,
-            |a| match a {
-                Access::Integer { set, .. } => *set,
-                _ => None,
-            },
-            |_, _| Ok(()),
-        )
+        self.set_slots(VariableType::Integer, |s| &s.integer, vrs, values, |_| true, |x| x.to_string())
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> CallResult {
-        self.set_with(
-            VariableType::Boolean,
-            vrs,
-            values,
-            |a| match a {
-                Access::Boolean { set, .. } => *set,
-                _ => None,
-            },
-            |_, _| Ok(()),
-        )
+        self.set_slots(VariableType::Boolean, |s| &s.boolean, vrs, values, |_| true, |x| x.to_string())
     }
 
     /// String setters may refuse a value; they run on a copy of the model
@@ -457,8 +415,17 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
         let mut candidate = self.model.clone();
         for (&vr, &value) in vrs.iter().zip(values) {
-            let v = self.lookup(VariableType::String, vr)?;
-            self.check_settable(v)?;
+            let (row, before_step, in_step) = self
+                .slots
+                .string
+                .get(vr as usize)
+                .copied()
+                .flatten()
+                .ok_or_else(|| Self::unknown(VariableType::String, vr))?;
+            if !self.settable_now(before_step, in_step) {
+                return Err(self.not_settable(row));
+            }
+            let v = &M::VARIABLES[row as usize];
             let Access::String { set: Some(set), .. } = &v.access else {
                 unreachable!("checked settable")
             };
@@ -503,36 +470,71 @@ impl<M: FmuModel> Instance<M> {
     }
 }
 
-/// Value reference → table row, per type: a dense vector, because FMU
-/// value references are small integers and this lookup is on every get/set.
-struct VrIndex {
-    by_type: [Vec<Option<u16>>; 4],
+/// One settable-or-readable scalar of type `T`, resolved from the table
+/// once at instantiation: its row, its accessors, and when it may be set
+/// (FMI 2.0, 4.2.4). Value references are small integers, so slots sit in
+/// a dense vector indexed by value reference; a get or set is one load and
+/// one call.
+struct Slot<M, T> {
+    row: u16,
+    get: fn(&M) -> T,
+    set: Option<fn(&mut M, T)>,
+    /// settable in Instantiated and InitializationMode
+    before_step: bool,
+    /// settable in step mode
+    in_step: bool,
 }
 
-impl VrIndex {
-    fn slot(vt: VariableType) -> usize {
-        match vt {
-            VariableType::Real => 0,
-            VariableType::Integer => 1,
-            VariableType::Boolean => 2,
-            VariableType::String => 3,
-        }
+impl<M, T> Clone for Slot<M, T> {
+    fn clone(&self) -> Self {
+        *self
     }
+}
+impl<M, T> Copy for Slot<M, T> {}
 
-    fn new<M>(vars: &[Variable<M>]) -> Self {
-        let mut by_type: [Vec<Option<u16>>; 4] = Default::default();
+type SlotVec<M, T> = Vec<Option<Slot<M, T>>>;
+
+/// The slots of every type; strings keep their table row only, since their
+/// setters may refuse a value and run on a copy of the model.
+struct Slots<M> {
+    real: SlotVec<M, f64>,
+    integer: SlotVec<M, i32>,
+    boolean: SlotVec<M, bool>,
+    string: Vec<Option<(u16, bool, bool)>>,
+}
+
+fn put<T>(v: &mut Vec<Option<T>>, vr: u32, x: T) {
+    let vr = vr as usize;
+    if v.len() <= vr {
+        v.resize_with(vr + 1, || None);
+    }
+    v[vr] = Some(x);
+}
+
+impl<M> Slots<M> {
+    fn new(vars: &[Variable<M>]) -> Self {
+        let mut s = Slots { real: Vec::new(), integer: Vec::new(), boolean: Vec::new(), string: Vec::new() };
         for (i, v) in vars.iter().enumerate() {
-            let t = &mut by_type[Self::slot(v.var_type())];
-            let vr = v.value_reference as usize;
-            if t.len() <= vr {
-                t.resize(vr + 1, None);
+            let row = i as u16;
+            let before_step = v.is_settable()
+                && v.variability != Variability::Constant
+                && (v.causality == Causality::Input
+                    || matches!(v.effective_initial(), Some(Initial::Exact | Initial::Approx)));
+            let in_step = v.is_settable()
+                && (v.causality == Causality::Input
+                    || (v.causality == Causality::Parameter && v.variability == Variability::Tunable));
+            let vr = v.value_reference;
+            match &v.access {
+                Access::Real { get, set, .. } => put(&mut s.real, vr, Slot { row, get: *get, set: *set, before_step, in_step }),
+                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, get: *get, set: *set, before_step, in_step }),
+                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, get: *get, set: *set, before_step, in_step }),
+                Access::String { .. } => put(&mut s.string, vr, (row, before_step, in_step)),
             }
-            t[vr] = Some(i as u16);
         }
-        VrIndex { by_type }
+        s
     }
+}
 
-    fn get(&self, vt: VariableType, vr: u32) -> Option<usize> {
-        self.by_type[Self::slot(vt)].get(vr as usize).copied().flatten().map(usize::from)
-    }
+fn slot<M, T>(slots: &[Option<Slot<M, T>>], vr: u32) -> Option<&Slot<M, T>> {
+    slots.get(vr as usize).and_then(Option::as_ref)
 }

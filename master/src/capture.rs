@@ -46,3 +46,8 @@ pub fn install(verbose: bool) {
 pub fn take_error(instance: &str) -> Option<String> {
     CAPTURE.get()?.last_error.lock().unwrap().remove(instance)
 }
+
+/// Was the logger installed with `--verbose` (FMU debug logging on)?
+pub fn verbose() -> bool {
+    CAPTURE.get().is_some_and(|c| c.verbose)
+}

@@ -126,8 +126,10 @@ impl Fmu {
             .collect::<Vec<_>>();
         let by_name = vars.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
         let model_name = md.model_name.clone();
+        // debug logging only when asked for: errors reach the logger anyway,
+        // and formatting every call's trace is costly on the hot path
         let instance = import
-            .instantiate_cs(instance_name, false, true)
+            .instantiate_cs(instance_name, false, crate::capture::verbose())
             .map_err(|e| anyhow!("{}: fmi2Instantiate of `{instance_name}` failed: {e}", path.display()))?;
         Ok(Fmu {
             name: instance_name.to_string(),

@@ -308,10 +308,11 @@ pub unsafe fn get_boolean<M: FmuModel>(c: Fmi2Component, vr: *const Fmi2ValueRef
     // SAFETY: forwarded contract.
     unsafe {
         get_into::<M, Fmi2Boolean>(c, "fmi2GetBoolean", vr, n, v, |i, vrs, out| {
-            let mut b = vec![false; vrs.len()];
-            i.get_boolean(vrs, &mut b)?;
-            for (o, b) in out.iter_mut().zip(b) {
-                *o = if b { FMI2_TRUE } else { FMI2_FALSE };
+            // one value at a time through a stack slot: no allocation
+            for (vr, o) in vrs.iter().zip(out.iter_mut()) {
+                let mut b = [false];
+                i.get_boolean(std::slice::from_ref(vr), &mut b)?;
+                *o = if b[0] { FMI2_TRUE } else { FMI2_FALSE };
             }
             Ok(())
         })
