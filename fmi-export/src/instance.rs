@@ -147,15 +147,19 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// Turn a call's result into its status, logging the reason of a failure.
+    #[inline]
     pub fn finish<T>(&self, call: &str, result: CallResult<T>) -> Status {
         match result {
             Ok(_) => Status::Ok,
-            Err(f) => {
-                let category = if f.status >= Status::Error { "logStatusError" } else { "logStatusWarning" };
-                self.log(f.status, category, &format!("{call}: {}", f.message));
-                f.status
-            }
+            Err(f) => self.report(call, f),
         }
+    }
+
+    #[cold]
+    fn report(&self, call: &str, f: Fail) -> Status {
+        let category = if f.status >= Status::Error { "logStatusError" } else { "logStatusWarning" };
+        self.log(f.status, category, &format!("{call}: {}", f.message));
+        f.status
     }
 
     /// A panic was caught at the ABI boundary: the model may be corrupt.
@@ -264,7 +268,9 @@ impl<M: FmuModel> Instance<M> {
         self.refresh_outputs()?;
         let mut events = Events::default();
         let result = self.model.do_step(t, h, &mut events);
-        self.log_events(&events);
+        if !events.0.is_empty() {
+            self.log_events(&events);
+        }
         if let Err(reason) = result {
             self.phase = Phase::Error;
             return Err(Fail::error(format!("step from t = {t} s failed: {reason}")));
@@ -380,9 +386,11 @@ impl<M: FmuModel> Instance<M> {
         describe: impl Fn(T) -> String,
     ) -> CallResult {
         let slots = pick(&self.slots);
+        let step_mode = self.phase == Phase::StepMode;
         for (&vr, &value) in vrs.iter().zip(values) {
             let s = slot(slots, vr).ok_or_else(|| Self::unknown(vt, vr))?;
-            if !self.settable_now(s.before_step, s.in_step) {
+            let allowed = if step_mode { s.in_step } else { self.settable_now(s.before_step, s.in_step) };
+            if !allowed {
                 return Err(self.not_settable(s.row));
             }
             if !valid(value) {
