@@ -31,6 +31,7 @@ fn paper_mission_through_fmi_equals_the_direct_run() {
             }
         }
     }
+    eprintln!("largest difference FMI vs direct: {:e} ({})", worst.0, worst.1);
     assert!(worst.0 <= 1e-9, "largest difference {} in {}", worst.0, worst.1);
 
     // every way-point in order, each switch inside the 1 m sphere
