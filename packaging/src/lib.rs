@@ -2,6 +2,7 @@
 //! documentation page from the variable table, zip them.
 
 mod docs;
+pub mod system_files;
 
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
@@ -17,6 +18,7 @@ pub struct FmuTarget {
     pub model_description: fn() -> Result<String, String>,
     pub documentation: fn() -> String,
     pub model_identifier: &'static str,
+    pub ports: fn() -> Vec<system_files::Port>,
 }
 
 fn target<M: Interface>(package: &'static str) -> FmuTarget {
@@ -28,6 +30,7 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
         },
         documentation: docs::page::<M>,
         model_identifier: M::INFO.model_identifier,
+        ports: system_files::ports::<M>,
     }
 }
 
@@ -72,7 +75,30 @@ pub fn build_all(out: &Path) -> Result<Vec<Written>, String> {
     }
     fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let lib_dir = target_dir().join("release");
-    targets.iter().map(|t| pack(t, &lib_dir, out)).collect()
+    let mut written = targets.iter().map(|t| pack(t, &lib_dir, out)).collect::<Result<Vec<_>, _>>()?;
+    written.extend(mission_files(&targets, &workspace_root().join("missions/paper.toml"), out)?);
+    Ok(written)
+}
+
+/// The paper mission for other masters: `PaperMission.ssp` (SSP 1.0, the
+/// FMUs inside) and `OspSystemStructure.xml` (beside the FMUs in `out`).
+pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result<Vec<Written>, String> {
+    let mission = system_files::read_mission(system, |file| {
+        targets.iter().find(|t| format!("{}.fmu", t.model_identifier) == file).map(|t| (t.ports)())
+    })?;
+    let ssd = system_files::ssd(&mission)?;
+    let mut files = vec![("SystemStructure.ssd".to_string(), ssd.into_bytes())];
+    for (_, file, _, _) in &mission.instances {
+        let fmu = out.join(file);
+        let data = fs::read(&fmu).map_err(|e| format!("cannot read {}: {e}", fmu.display()))?;
+        files.push((format!("resources/{file}"), data));
+    }
+    let ssp = write_zip(&out.join("PaperMission.ssp"), &files)?;
+    let osp_path = out.join("OspSystemStructure.xml");
+    let osp = system_files::osp(&mission)?;
+    fs::write(&osp_path, &osp).map_err(|e| format!("cannot write {}: {e}", osp_path.display()))?;
+    let osp = Written { path: osp_path, bytes: osp.len() as u64, entries: Vec::new() };
+    Ok(vec![ssp, osp])
 }
 
 /// Write `<out>/<modelIdentifier>.fmu` from a built library.
@@ -85,23 +111,26 @@ pub fn pack(t: &FmuTarget, lib_dir: &Path, out: &Path) -> Result<Written, String
         (format!("binaries/linux64/{}.so", t.model_identifier), binary),
         ("documentation/index.html".into(), (t.documentation)().into_bytes()),
     ];
-    let path = out.join(format!("{}.fmu", t.model_identifier));
-    // Write to a temporary name and rename, so a failed run never leaves a
-    // truncated .fmu where a good one was.
-    let tmp = path.with_extension("fmu.part");
+    write_zip(&out.join(format!("{}.fmu", t.model_identifier)), &files)
+}
+
+/// Write a zip archive to a temporary name and rename it into place, so a
+/// failed run never leaves a truncated archive where a good one was.
+fn write_zip(path: &Path, files: &[(String, Vec<u8>)]) -> Result<Written, String> {
+    let tmp = path.with_extension("part");
     let file = fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
     let mut entries = Vec::new();
-    for (name, data) in &files {
+    for (name, data) in files {
         zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;
         zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
         entries.push(format!("{name} ({} bytes)", data.len()));
     }
     zip.finish().map_err(|e| format!("zip {}: {e}", path.display()))?;
-    fs::rename(&tmp, &path).map_err(|e| format!("cannot move {} into place: {e}", path.display()))?;
-    let bytes = fs::metadata(&path).map(|m| m.len()).unwrap_or(0);
-    Ok(Written { path, bytes, entries })
+    fs::rename(&tmp, path).map_err(|e| format!("cannot move {} into place: {e}", path.display()))?;
+    let bytes = fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    Ok(Written { path: path.to_path_buf(), bytes, entries })
 }

@@ -1,0 +1,85 @@
+"""The paper mission on fmpy's FMU2Slave: the same algorithm as the Rust
+master, written out so that anyone can read it.
+
+At each communication point t_k = k·H:
+  1. read the plant's outputs (η, ν) and set them as the autopilot's inputs,
+  2. read the autopilot's τ_X, τ_Z, τ_N and set them as the plant's inputs,
+  3. record, and stop if the autopilot reports mission_complete,
+  4. step both FMUs over [t_k, t_k + H].
+
+    python tests/fmpy_master.py dist/GannetPlant.fmu dist/MracAutopilot.fmu out.csv
+"""
+
+import csv
+import sys
+
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+
+MEASUREMENTS = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
+COMMANDS = ["tau_X", "tau_Z", "tau_N"]
+AUTOPILOT_OUT = ["tau_X", "tau_Z", "tau_N", "x_d", "y_d", "z_d", "psi_d",
+                 "m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"]
+
+
+def open_fmu(path, name, parameters=None):
+    md = read_model_description(path)
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    fmu.instantiate()
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    for key, value in (parameters or {}).items():
+        if isinstance(value, str):
+            fmu.setString([vr[key]], [value])
+        else:
+            fmu.setReal([vr[key]], [float(value)])
+    fmu.setupExperiment(startTime=0.0, stopTime=1500.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    return fmu, vr
+
+
+def run(plant_path, autopilot_path, step=0.01, stop_time=1500.0, plant_parameters=None,
+        autopilot_parameters=None, record=None):
+    """Run the mission; call record(t, plant_values, autopilot_values, index, done) each point.
+    Returns (completed, end time)."""
+    plant, pvr = open_fmu(plant_path, "plant", plant_parameters)
+    autopilot, avr = open_fmu(autopilot_path, "autopilot", autopilot_parameters)
+    meas_out = [pvr[n] for n in MEASUREMENTS]
+    meas_in = [avr[n] for n in MEASUREMENTS]
+    cmd_out = [avr[n] for n in COMMANDS]
+    cmd_in = [pvr[n] for n in COMMANDS]
+    ap_out = [avr[n] for n in AUTOPILOT_OUT]
+    n_max = round(stop_time / step)
+    try:
+        for k in range(n_max + 1):
+            t = k * step
+            eta_nu = plant.getReal(meas_out)
+            autopilot.setReal(meas_in, eta_nu)
+            plant.setReal(cmd_in, autopilot.getReal(cmd_out))
+            done = bool(autopilot.getBoolean([avr["mission_complete"]])[0])
+            if record:
+                record(t, eta_nu, autopilot.getReal(ap_out), autopilot.getInteger([avr["waypoint_index"]])[0], done)
+            if done or k == n_max:
+                return done, t
+            plant.doStep(t, step)
+            autopilot.doStep(t, step)
+    finally:
+        # fmpy's freeInstance unloads the library: free both at the end
+        for fmu in (plant, autopilot):
+            fmu.terminate()
+            fmu.freeInstance()
+
+
+def main(plant_path, autopilot_path, out_path):
+    with open(out_path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["time"] + [f"plant.{n}" for n in MEASUREMENTS] + [f"autopilot.{n}" for n in AUTOPILOT_OUT]
+                   + ["autopilot.waypoint_index", "autopilot.mission_complete"])
+        done, t = run(plant_path, autopilot_path,
+                      record=lambda t, p, a, i, d: w.writerow([repr(t)] + [repr(x) for x in p + a] + [i, int(d)]))
+    print(f"mission {'complete' if done else 'NOT complete'} at t = {t:.2f} s; wrote {out_path}")
+
+
+if __name__ == "__main__":
+    main(*sys.argv[1:4])

@@ -1,0 +1,143 @@
+"""The paper mission in masters that no one here wrote: fmpy's FMU2Slave
+loop, fmpy's SSP master, fmu-manipulation-toolbox's container, fmi-sim."""
+
+import csv
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+import fmpy_master
+from helpers import ROOT
+
+MISSION = ROOT / "missions" / "paper.toml"
+
+
+@pytest.fixture(scope="session")
+def rust_trace(tmp_path_factory, plant_fmu, autopilot_fmu):
+    """The Rust master's CSV of the paper mission."""
+    out = tmp_path_factory.mktemp("rust-master")
+    subprocess.run(["cargo", "run", "--release", "-q", "-p", "master", "--", "run", "--no-plots",
+                    "--out", str(out), str(MISSION)], cwd=ROOT, check=True, capture_output=True)
+    return np.genfromtxt(out / "results.csv", delimiter=",", names=True)
+
+
+def test_fmpy_master_trace_equals_the_rust_masters(plant_fmu, autopilot_fmu, rust_trace, tmp_path):
+    out = tmp_path / "fmpy.csv"
+    fmpy_master.main(str(plant_fmu), str(autopilot_fmu), str(out))
+    py = np.genfromtxt(out, delimiter=",", names=True)
+    assert len(py) == len(rust_trace), (len(py), len(rust_trace))
+    assert py["autopilotmission_complete"][-1] == 1
+    worst = 0.0
+    for name in py.dtype.names:
+        diff = np.max(np.abs(py[name] - rust_trace[name]))
+        worst = max(worst, diff)
+        assert diff <= 1e-9, f"{name}: fmpy and Rust masters differ by {diff}"
+    print(f"largest difference fmpy vs Rust master: {worst}")
+
+
+def switch_times(index, time):
+    changes = np.nonzero(np.diff(index))[0]
+    return [(int(index[j]), float(time[j + 1])) for j in changes]
+
+
+def rust_switches(rust_trace):
+    return switch_times(rust_trace["autopilotwaypoint_index"], rust_trace["time"])
+
+
+# ---- SSP ---------------------------------------------------------------------
+
+SSP = ROOT / "dist" / "PaperMission.ssp"
+
+
+def test_ssp_archive_validates_against_the_ssp_1_0_schema(tmp_path, plant_fmu):
+    import zipfile
+    import fmpy
+    xsd = pathlib.Path(fmpy.__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
+    ssd = tmp_path / "SystemStructure.ssd"
+    with zipfile.ZipFile(SSP) as z:
+        ssd.write_bytes(z.read("SystemStructure.ssd"))
+        assert {"resources/GannetPlant.fmu", "resources/MracAutopilot.fmu"} <= set(z.namelist())
+    r = subprocess.run(["xmllint", "--noout", "--schema", str(xsd), str(ssd)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = ssd.read_text()
+    assert text.count("<ssd:Connection ") == 15
+    assert 'name="autopilot.waypoints"' in text, "the mission's parameters are bound"
+
+
+def test_fmpy_ssp_master_completes_the_mission(rust_trace):
+    """fmpy's SSP master is Jacobi-style: each FMU steps with the connector
+    values of the previous step, connectors start at 0.0, and a row holds the
+    values after the step labelled with its start time."""
+    from fmpy.ssp.simulation import simulate_ssp
+    r = simulate_ssp(str(SSP), stop_time=490.0, step_size=0.01)
+    done = r["autopilot.mission_complete"]
+    assert done.any(), "the mission completes"
+    t_done = float(r["time"][np.argmax(done)]) + 0.01  # values after the step
+    rust_done = float(rust_trace["time"][-1])
+    assert abs(t_done - rust_done) < 0.05, (t_done, rust_done)
+    got = switch_times(r["autopilot.waypoint_index"], r["time"] + 0.01)
+    assert [i for i, _ in got] == list(range(1, 8))
+    for (i, t), (_, tr) in zip(got, rust_switches(rust_trace)):
+        assert abs(t - tr) < 0.05, (i, t, tr)
+    # connectors start at 0: the autopilot first sees z = 0 (5 m above the
+    # vehicle) and commands a large heave force, which reaches the plant a step
+    # later; the vehicle leaves the depth reference by a few centimetres
+    assert r["autopilot.tau_Z"][0] > 1000.0
+    depth_error = np.abs(r["plant.z"] - r["autopilot.z_d"])[:500]
+    rust_error = np.abs(rust_trace["plantz"] - rust_trace["autopilotz_d"])[:500]
+    assert 0.01 < depth_error.max() < 0.2 and depth_error.max() > 3 * rust_error.max(), \
+        (depth_error.max(), rust_error.max())
+
+
+# ---- Open Simulation Platform (the file only: libcosim is not installable here) --
+
+def test_osp_system_structure_lists_the_mission():
+    import xml.etree.ElementTree as ET
+    ns = {"o": "http://opensimulationplatform.com/MSMI/OSPSystemStructure"}
+    root = ET.parse(ROOT / "dist" / "OspSystemStructure.xml").getroot()
+    sims = {s.get("name"): s.get("source") for s in root.findall("o:Simulators/o:Simulator", ns)}
+    assert sims == {"plant": "GannetPlant.fmu", "autopilot": "MracAutopilot.fmu"}
+    assert len(root.findall("o:Connections/o:VariableConnection", ns)) == 15
+    assert root.find("o:BaseStepSize", ns).text == "0.01"
+
+
+# ---- fmu-manipulation-toolbox container ------------------------------------------
+
+def test_fmucontainer_of_both_fmus_runs_the_mission_in_fmpy(tmp_path, plant_fmu, autopilot_fmu, rust_trace):
+    import shutil
+    import sys
+    from fmpy import simulate_fmu
+    from fmpy.validation import validate_fmu
+    for f in (plant_fmu, autopilot_fmu):
+        shutil.copy(f, tmp_path)
+    (tmp_path / "mission.csv").write_text(
+        "rule;from_fmu;from_port;to_fmu;to_port\nFMU;GannetPlant.fmu;;;\nFMU;MracAutopilot.fmu;;;\n")
+    tool = pathlib.Path(sys.executable).parent / "fmucontainer"
+    r = subprocess.run([str(tool), "-container", "mission.csv:0.01", "-fmu-directory", "."],
+                       cwd=tmp_path, capture_output=True, text=True)
+    out = r.stdout + r.stderr
+    assert r.returncode == 0 and "15 links" in out, out
+    container = tmp_path / "mission.fmu"
+    assert validate_fmu(str(container)) == []
+    res = simulate_fmu(str(container), stop_time=490.0, output_interval=0.01,
+                       output=["mission_complete", "waypoint_index", "x_d"])
+    done = res["mission_complete"]
+    assert done.any()
+    assert abs(float(res["time"][np.argmax(done)]) - float(rust_trace["time"][-1])) < 0.05
+    got = switch_times(res["waypoint_index"], res["time"])
+    assert [i for i, _ in got] == list(range(1, 8))
+    for (i, t), (_, tr) in zip(got, rust_switches(rust_trace)):
+        assert abs(t - tr) < 0.05, (i, t, tr)
+
+
+# ---- the example for users -------------------------------------------------------
+
+def test_example_runs_the_uncertain_vehicle_mission(tmp_path):
+    import sys
+    out = tmp_path / "uncertain.png"
+    r = subprocess.run([sys.executable, str(ROOT / "examples" / "uncertain_vehicle.py"), "--out", str(out)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "mission complete" in r.stdout and out.stat().st_size > 10_000, r.stdout
