@@ -4,6 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/venv.sh
+bash scripts/tools.sh
 cargo run --release --locked -q -p packaging
 cargo test --workspace --locked
 .venv/bin/pytest -q tests "$@"

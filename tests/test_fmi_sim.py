@@ -1,0 +1,53 @@
+"""fmi-sim (the rust-fmi project's simulator, from crates.io) runs each FMU
+alone with an input CSV and agrees with fmpy on the same inputs."""
+
+import csv
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+# Continuous piecewise-linear tables (no repeated times): at a repeated time
+# fmi-sim 0.7 applies the value before the change for one more step, fmpy the
+# one after, so a step table would compare the tools' conventions, not the FMUs.
+INPUTS = {
+    "GannetPlant": ("time,tau_X,tau_Z,tau_N,current_N\n"
+                    "0,10,3,0.5,0\n20,12,3,0.5,0\n25,25,6,-1,0.1\n50,25,6,-1,0.1\n"),
+    # a vehicle that starts 2 m behind and 1 m above the start, then moves
+    "MracAutopilot": ("time,x,y,z,psi,u,w,r\n"
+                      "0,-2,0,4,0,0,0,0\n30,-1,0,4.5,0,0.3,0,0\n40,1,0.5,6,0.2,0.8,0.1,0.05\n50,2,0.6,6.5,0.3,0.8,0.1,0.05\n"),
+}
+
+
+def fmi_sim():
+    exe = shutil.which("fmi-sim")
+    if exe is None:
+        pytest.fail("fmi-sim is not installed: `cargo install fmi-sim --version 0.7.0 --locked` (scripts/tools.sh does)")
+    return exe
+
+
+@pytest.mark.parametrize("name", list(INPUTS))
+def test_fmi_sim_agrees_with_fmpy(name, tmp_path, plant_fmu, autopilot_fmu):
+    fmu = {"GannetPlant": plant_fmu, "MracAutopilot": autopilot_fmu}[name]
+    table = tmp_path / "in.csv"
+    table.write_text(INPUTS[name])
+    out = tmp_path / "out.csv"
+    r = subprocess.run([fmi_sim(), "--model", str(fmu), "-i", str(table), "-o", str(out),
+                        "co-simulation", "--step", "0.01", "-f", "50", "-n", "0"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+    # fmi-sim writes Booleans as true/false
+    lines = out.read_text().replace("true", "1").replace("false", "0").splitlines()
+    sim = np.genfromtxt(lines, delimiter=",", names=True)
+    rows = list(csv.reader(INPUTS[name].splitlines()))
+    inp = np.array([tuple(float(x) for x in row) for row in rows[1:]],
+                   dtype=[(h, float) for h in rows[0]])
+    ref = simulate_fmu(str(fmu), stop_time=50.0, output_interval=0.01, input=inp)
+    assert len(sim) == len(ref) == 5001
+    compared = [n for n in sim.dtype.names if n != "time" and n in ref.dtype.names]
+    assert len(compared) >= 12
+    for n in compared:
+        diff = np.max(np.abs(sim[n] - ref[n]))
+        assert diff <= 1e-9, f"{name}.{n}: fmi-sim and fmpy differ by {diff}"
+    assert np.ptp(sim[compared[0]]) > 0.1, "the run moves"
