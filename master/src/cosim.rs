@@ -9,6 +9,11 @@ use crate::schedule::{plan, Batch};
 use crate::system::System;
 use anyhow::Result;
 use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Set by the Ctrl-C handler; the loop stops at the next communication
+/// point, keeping every row computed so far.
+pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
 /// How a run ended. `error` holds the failure of an FMU, if any; the trace
 /// then has every row computed before it.
@@ -195,6 +200,13 @@ pub fn run(sys: &mut System, mut sink: Option<&mut CsvSink>, progress: Option<&i
             if k % 1000 == 0 {
                 p.set_position(k as u64);
             }
+        }
+        if INTERRUPTED.load(Ordering::Relaxed) {
+            if let Some(s) = sink.as_deref_mut() {
+                s.flush()?;
+            }
+            let e = anyhow::anyhow!("interrupted (Ctrl-C) at t = {} s", t + h);
+            return Ok(outcome(trace, false, t + h, k + 1, Some(e)));
         }
     }
     unreachable!("the loop returns at k = n_max")

@@ -98,8 +98,12 @@ impl Fmu {
         let import: Fmi2Import = fmi::import::from_path(path)
             .map_err(|e| anyhow!("{}: cannot load as an FMI 2.0 FMU: {e}", path.display()))?;
         let md = import.model_description();
-        if md.co_simulation.is_none() {
+        let Some(cs) = md.co_simulation.as_ref() else {
             bail!("{}: the FMU has no Co-Simulation interface", path.display());
+        };
+        let binary = import.shared_lib_path(&cs.model_identifier).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+        if !import.archive_path().join(&binary).exists() {
+            bail!("{}: no binary for this platform: the archive has no {}", path.display(), binary.display());
         }
         let xml = std::fs::read_to_string(import.archive_path().join("modelDescription.xml"))
             .with_context(|| format!("{}: reading modelDescription.xml", path.display()))?;

@@ -1,0 +1,137 @@
+//! Faults in the master's input and environment: each gives an error that
+//! names the file, the FMU, the variable or the time; the process exits
+//! non-zero; the rows computed before the fault are on disk.
+
+mod common;
+
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_gannet-master")
+}
+
+/// Copy `src` to `dst` with each entry passed through `edit` (None drops it).
+fn rewrite_fmu(src: &Path, dst: &Path, edit: impl Fn(&str, Vec<u8>) -> Option<Vec<u8>>) {
+    let mut zin = zip::ZipArchive::new(std::fs::File::open(src).unwrap()).unwrap();
+    let mut zout = zip::ZipWriter::new(std::fs::File::create(dst).unwrap());
+    for i in 0..zin.len() {
+        let mut f = zin.by_index(i).unwrap();
+        let name = f.name().to_string();
+        let mut data = Vec::new();
+        f.read_to_end(&mut data).unwrap();
+        if let Some(data) = edit(&name, data) {
+            zout.start_file(name, zip::write::SimpleFileOptions::default()).unwrap();
+            zout.write_all(&data).unwrap();
+        }
+    }
+    zout.finish().unwrap();
+}
+
+/// A system whose plant is `plant` (a path), in its own folder.
+fn system_with_plant(name: &str, plant: &Path) -> (PathBuf, PathBuf) {
+    let text = common::PAPER.replace("{dist}/GannetPlant.fmu", &plant.display().to_string());
+    common::system_file(name, &text)
+}
+
+fn run(system: &Path, out: &Path) -> (i32, String) {
+    let r = Command::new(bin()).args(["run", "--no-plots", "--out"]).arg(out).arg(system).output().unwrap();
+    (r.status.code().unwrap_or(-1), String::from_utf8_lossy(&r.stderr).into_owned())
+}
+
+#[test]
+fn a_corrupt_archive_is_named() {
+    let dir = std::env::temp_dir().join(format!("faults-corrupt-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("Broken.fmu");
+    std::fs::write(&bad, b"this is not a zip archive").unwrap();
+    let (sys, d) = system_with_plant("corrupt", &bad);
+    let (code, err) = run(&sys, &d.join("out"));
+    assert_ne!(code, 0);
+    assert!(err.contains("system.toml:9") && err.contains("Broken.fmu: cannot load as an FMI 2.0 FMU"), "{err}");
+}
+
+#[test]
+fn a_model_description_that_fails_the_schema_is_named() {
+    let dir = std::env::temp_dir().join(format!("faults-schema-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("NoGuid.fmu");
+    rewrite_fmu(&common::dist().join("GannetPlant.fmu"), &bad, |name, data| {
+        if name == "modelDescription.xml" {
+            let xml = String::from_utf8(data).unwrap();
+            let start = xml.find(" guid=\"").unwrap();
+            let end = start + xml[start + 7..].find('"').unwrap() + 8;
+            Some(format!("{}{}", &xml[..start], &xml[end..]).into_bytes())
+        } else {
+            Some(data)
+        }
+    });
+    let (sys, d) = system_with_plant("schema", &bad);
+    let (code, err) = run(&sys, &d.join("out"));
+    assert_ne!(code, 0);
+    assert!(err.contains("NoGuid.fmu: cannot load as an FMI 2.0 FMU") && err.contains("guid"), "{err}");
+}
+
+#[test]
+fn a_missing_binary_for_this_platform_is_named() {
+    let dir = std::env::temp_dir().join(format!("faults-binary-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("NoBinary.fmu");
+    rewrite_fmu(&common::dist().join("GannetPlant.fmu"), &bad, |name, data| (!name.starts_with("binaries/")).then_some(data));
+    let (sys, d) = system_with_plant("binary", &bad);
+    let (code, err) = run(&sys, &d.join("out"));
+    assert_ne!(code, 0);
+    assert!(err.contains("NoBinary.fmu: no binary for this platform") && err.contains("binaries/linux64/GannetPlant.so"), "{err}");
+}
+
+#[test]
+fn an_unwritable_output_folder_is_named() {
+    let (sys, d) = common::system_file("unwritable", common::PAPER);
+    let file = d.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let out = file.join("results");
+    let (code, err) = run(&sys, &out);
+    assert_ne!(code, 0);
+    assert!(err.contains(&out.display().to_string()) && err.contains("cannot create the output folder"), "{err}");
+}
+
+#[test]
+fn ctrl_c_stops_the_run_and_keeps_every_row() {
+    // no stop condition: 150 000 steps, long enough to interrupt
+    let text = common::PAPER.replace("stop_when = \"autopilot.mission_complete\"\n", "");
+    let (sys, d) = common::system_file("ctrl-c", &text);
+    let out = d.join("out");
+    let mut child = Command::new(bin())
+        .args(["run", "--no-plots", "--out"])
+        .arg(&out)
+        .arg(&sys)
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // wait until rows are being written, then interrupt
+    let csv = out.join("results.csv");
+    for _ in 0..200 {
+        if std::fs::metadata(&csv).map(|m| m.len() > 100_000).unwrap_or(false) {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let kill = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(kill.success());
+    let status = child.wait().unwrap();
+    let mut err = String::new();
+    child.stderr.take().unwrap().read_to_string(&mut err).unwrap();
+    assert_eq!(status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted (Ctrl-C) at t = "), "{err}");
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert!(rows.len() > 100, "rows kept: {}", rows.len());
+    assert!(text.ends_with('\n'), "the last row is complete");
+    let cols = text.lines().next().unwrap().split(',').count();
+    assert!(rows.iter().all(|r| r.split(',').count() == cols));
+    let last_t: f64 = rows.last().unwrap().split(',').next().unwrap().parse().unwrap();
+    assert!(last_t < 1500.0);
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(summary.contains("interrupted"), "{summary}");
+}
