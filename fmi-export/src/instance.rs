@@ -79,6 +79,10 @@ pub struct Instance<M: FmuModel> {
     /// Keeps the strings returned by the last string get alive, as FMI
     /// requires, until the next one.
     pub string_buffer: Vec<CString>,
+    /// Addresses of the FMU states this instance handed out and has not
+    /// freed: the binding checks state arguments against them and frees the
+    /// rest with the instance.
+    pub live_states: Vec<usize>,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -104,6 +108,7 @@ impl<M: FmuModel> Instance<M> {
             slots,
             resource_dir,
             string_buffer: Vec::new(),
+            live_states: Vec::new(),
         }
     }
 
@@ -328,8 +333,19 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// No Real that is not finite ever leaves the FMU: a model that produced
+    /// one has failed (the error phase), and the call says which variable.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.get_slots(VariableType::Real, |s| &s.real, vrs, out)
+        self.get_slots(VariableType::Real, |s| &s.real, vrs, out)?;
+        if let Some(i) = out.iter().take(vrs.len()).position(|x| !x.is_finite()) {
+            self.phase = Phase::Error;
+            let name = slot(&self.slots.real, vrs[i]).map_or("?", |s| M::VARIABLES[s.row as usize].name);
+            return Err(Fail::error(format!(
+                "output `{name}` = {} at t = {} s is not finite: the model has failed",
+                out[i], self.time
+            )));
+        }
+        Ok(())
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {

@@ -149,7 +149,14 @@ impl FmuModel for MracAutopilotFmu {
 
     fn do_step(&mut self, t: f64, h: f64, _events: &mut Events) -> Result<(), String> {
         let cmd = self.cmd.ok_or_else(|| format!("no command computed at t = {t} s"))?;
-        self.autopilot.step(&cmd, h);
+        let ap = &mut self.autopilot;
+        let before = (ap.surge, ap.heave, ap.yaw, ap.started); // all a step changes
+        ap.step(&cmd, h);
+        if let Some(i) = ap.estimates().iter().position(|p| !p.is_finite()) {
+            (ap.surge, ap.heave, ap.yaw, ap.started) = before; // keep the last consistent estimates
+            let names = ["m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"];
+            return Err(format!("the adaptation diverged: {} would not be finite after a step of {h} s", names[i]));
+        }
         Ok(())
     }
 }

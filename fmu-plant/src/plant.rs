@@ -15,7 +15,14 @@ pub enum PlantError {
     NonFinite,
     /// H is not a finite positive number.
     BadStep { h: f64 },
+    /// H would need more than [`MAX_SUBSTEPS`] RK4 steps of h_max.
+    StepTooLong { h: f64, h_max: f64 },
 }
+
+/// The most RK4 steps one communication step may take (10 million: about a
+/// second of computing); beyond, the step is refused rather than stalling
+/// the master.
+pub const MAX_SUBSTEPS: f64 = 1e7;
 
 impl fmt::Display for PlantError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -27,6 +34,10 @@ impl fmt::Display for PlantError {
             ),
             PlantError::NonFinite => write!(f, "the state is no longer finite (commands or parameters too large)"),
             PlantError::BadStep { h } => write!(f, "step size {h} s must be finite and > 0"),
+            PlantError::StepTooLong { h, h_max } => write!(
+                f,
+                "step size {h} s would need more than {MAX_SUBSTEPS:e} RK4 steps of h_max = {h_max} s; take shorter steps"
+            ),
         }
     }
 }
@@ -89,6 +100,9 @@ impl Plant {
     pub fn step(&mut self, h: f64, tau: &Vector6, current_ned: &Vector3) -> Result<(), PlantError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError::BadStep { h });
+        }
+        if h / self.params.h_max > MAX_SUBSTEPS {
+            return Err(PlantError::StepTooLong { h, h_max: self.params.h_max });
         }
         let n = self.substeps(h);
         let dt = h / n as f64;

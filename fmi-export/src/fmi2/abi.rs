@@ -205,7 +205,14 @@ pub unsafe fn free_instance<M: FmuModel>(c: Fmi2Component) {
     }
     // SAFETY: `c` came from Box::into_raw in `instantiate` and is freed once.
     let inst = unsafe { Box::from_raw(c as *mut Instance<M>) };
-    let _ = catch_unwind(AssertUnwindSafe(move || drop(inst)));
+    let _ = catch_unwind(AssertUnwindSafe(move || {
+        for &addr in &inst.live_states {
+            // SAFETY: every registered address came from Box::into_raw in
+            // `store_state` and leaves the registry when it is freed.
+            drop(unsafe { Box::from_raw(addr as *mut Snapshot<M>) });
+        }
+        drop(inst)
+    }));
 }
 
 /// # Safety
@@ -412,20 +419,37 @@ pub unsafe fn do_step<M: FmuModel>(c: Fmi2Component, t: Fmi2Real, h: Fmi2Real, _
     unsafe { with_instance::<M>(c, "fmi2DoStep", body) }
 }
 
-/// Store a snapshot where the master's `fmi2FMUstate*` points: reuse the
-/// state it names, or allocate one.
+/// Store a snapshot where the master's `fmi2FMUstate*` points: overwrite
+/// the state it names (one of this instance's), or allocate and register one.
 ///
 /// # Safety
-/// `state` is non-NULL; `*state` is NULL or a state from this instance's FMU.
-unsafe fn store_state<M: FmuModel>(state: *mut Fmi2FmuState, snap: Snapshot<M>) {
-    // SAFETY: by this function's contract.
-    unsafe {
-        if let Some(existing) = ((*state) as *mut Snapshot<M>).as_mut() {
-            *existing = snap;
-        } else {
-            *state = Box::into_raw(Box::new(snap)) as Fmi2FmuState;
-        }
+/// `state` is non-NULL and points to a writable `fmi2FMUstate`.
+unsafe fn store_state<M: FmuModel>(inst: &mut Instance<M>, state: *mut Fmi2FmuState, snap: Snapshot<M>) -> CallResult {
+    // SAFETY: `state` is non-NULL and writable by this function's contract.
+    let current = unsafe { *state };
+    if current.is_null() {
+        let addr = Box::into_raw(Box::new(snap));
+        inst.live_states.push(addr as usize);
+        // SAFETY: as above.
+        unsafe { *state = addr as Fmi2FmuState };
+    } else {
+        let existing = own_state::<M>(inst, current)?;
+        // SAFETY: a registered state is a live Box<Snapshot<M>> of this instance.
+        unsafe { *existing = snap };
     }
+    Ok(())
+}
+
+/// A state pointer of this instance, or an error: the pointer is checked
+/// against the instance's registry before it is ever dereferenced.
+fn own_state<M: FmuModel>(inst: &Instance<M>, state: Fmi2FmuState) -> CallResult<*mut Snapshot<M>> {
+    if state.is_null() {
+        return Err(Fail::error("FMUstate is NULL"));
+    }
+    if !inst.live_states.contains(&(state as usize)) {
+        return Err(Fail::error("FMUstate was not made by this instance (or was already freed)"));
+    }
+    Ok(state as *mut Snapshot<M>)
 }
 
 /// # Safety
@@ -435,9 +459,9 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuSt
         if state.is_null() {
             return Err(Fail::error("FMUstate pointer is NULL"));
         }
-        // SAFETY: `state` is non-NULL; `*state` is NULL or ours.
-        unsafe { store_state(state, inst.snapshot()) };
-        Ok(())
+        let snap = inst.snapshot();
+        // SAFETY: `state` is non-NULL and writable.
+        unsafe { store_state(inst, state, snap) }
     };
     // SAFETY: contract of this function.
     unsafe { with_instance::<M>(c, "fmi2GetFMUstate", body) }
@@ -447,10 +471,10 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuSt
 /// As `fmi2SetFMUstate`.
 pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| {
-        // SAFETY: `state` is NULL or a state this FMU returned.
-        let snap = unsafe { (state as *const Snapshot<M>).as_ref() }
-            .ok_or_else(|| Fail::error("FMUstate is NULL"))?;
-        inst.restore(snap)
+        let own = own_state(inst, state)?;
+        // SAFETY: a registered state is a live Box<Snapshot<M>> of this instance.
+        let snap = unsafe { (*own).clone() };
+        inst.restore(&snap)
     };
     // SAFETY: contract of this function.
     unsafe { with_instance::<M>(c, "fmi2SetFMUstate", body) }
@@ -459,17 +483,22 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState) 
 /// # Safety
 /// As `fmi2FreeFMUstate`.
 pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuState) -> Fmi2Status {
-    let body = |_: &mut Instance<M>| {
+    let body = |inst: &mut Instance<M>| {
         if state.is_null() {
             return Ok(());
         }
-        // SAFETY: `state` is non-NULL; `*state` is NULL or came from
-        // Box::into_raw in `store_state`, and is freed once (then NULLed).
+        // SAFETY: `state` is non-NULL and points to the master's fmi2FMUstate.
+        let current = unsafe { *state };
+        if current.is_null() {
+            return Ok(());
+        }
+        let own = own_state(inst, current)?;
+        inst.live_states.retain(|&a| a != own as usize);
+        // SAFETY: the state was registered, so it came from Box::into_raw in
+        // `store_state`; it has just left the registry, so it is freed once.
         unsafe {
-            if !(*state).is_null() {
-                drop(Box::from_raw(*state as *mut Snapshot<M>));
-                *state = std::ptr::null_mut();
-            }
+            drop(Box::from_raw(own));
+            *state = std::ptr::null_mut();
         }
         Ok(())
     };
@@ -477,21 +506,21 @@ pub unsafe fn free_fmu_state<M: FmuModel>(c: Fmi2Component, state: *mut Fmi2FmuS
     unsafe { with_instance::<M>(c, "fmi2FreeFMUstate", body) }
 }
 
-/// # Safety
-/// `state` is NULL or a state this FMU returned.
-unsafe fn state_ref<'a, M: FmuModel>(state: Fmi2FmuState) -> CallResult<&'a Snapshot<M>> {
-    // SAFETY: by this function's contract.
-    unsafe { (state as *const Snapshot<M>).as_ref() }.ok_or_else(|| Fail::error("FMUstate is NULL"))
+/// A registered state of this instance, by reference.
+fn state_ref<M: FmuModel>(inst: &Instance<M>, state: Fmi2FmuState) -> CallResult<Snapshot<M>> {
+    let own = own_state(inst, state)?;
+    // SAFETY: a registered state is a live Box<Snapshot<M>> of this instance.
+    Ok(unsafe { (*own).clone() })
 }
 
 /// # Safety
 /// As `fmi2SerializedFMUstateSize`.
 pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState, size: *mut size_t) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| {
-        // SAFETY: `state` is NULL or ours; `size` is NULL or writable.
-        let (snap, size) = unsafe { (state_ref::<M>(state)?, size.as_mut()) };
-        let size = size.ok_or_else(|| Fail::error("size pointer is NULL"))?;
-        *size = inst.serialize_state(snap)?.len();
+        let snap = state_ref::<M>(inst, state)?;
+        // SAFETY: `size` is NULL or writable.
+        let size = unsafe { size.as_mut() }.ok_or_else(|| Fail::error("size pointer is NULL"))?;
+        *size = inst.serialize_state(&snap)?.len();
         Ok(())
     };
     // SAFETY: contract of this function.
@@ -502,9 +531,8 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(c: Fmi2Component, state: Fm
 /// As `fmi2SerializeFMUstate`.
 pub unsafe fn serialize_fmu_state<M: FmuModel>(c: Fmi2Component, state: Fmi2FmuState, bytes: *mut Fmi2Byte, size: size_t) -> Fmi2Status {
     let body = |inst: &mut Instance<M>| {
-        // SAFETY: `state` is NULL or a state this FMU returned.
-        let snap = unsafe { state_ref::<M>(state)? };
-        let data = inst.serialize_state(snap)?;
+        let snap = state_ref::<M>(inst, state)?;
+        let data = inst.serialize_state(&snap)?;
         if data.len() > size {
             return Err(Fail::error(format!(
                 "buffer of {size} bytes is smaller than the serialized state ({} bytes)",
@@ -530,9 +558,8 @@ pub unsafe fn deserialize_fmu_state<M: FmuModel>(c: Fmi2Component, bytes: *const
             return Err(Fail::error("FMUstate pointer is NULL"));
         }
         let snap = inst.deserialize_state(data)?;
-        // SAFETY: `state` is non-NULL; `*state` is NULL or ours.
-        unsafe { store_state(state, snap) };
-        Ok(())
+        // SAFETY: `state` is non-NULL and writable.
+        unsafe { store_state(inst, state, snap) }
     };
     // SAFETY: contract of this function.
     unsafe { with_instance::<M>(c, "fmi2DeSerializeFMUstate", body) }
