@@ -8,8 +8,11 @@ pub const PAPER_MISSION: &str =
     "0,0,5; 0,0,10; 50,0,10; 80,30,10; 80,80,10; 30,80,10; 10,50,10; 10,-10,10; 10,10,15";
 
 /// Parse way-points. Errors name the way-point (1-based) and the character
-/// position (1-based) of the fault. A trailing `;` is accepted.
+/// position (1-based, in characters, not bytes) of the fault. A trailing
+/// `;` is accepted.
 pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
+    // positions are tracked as byte offsets and reported as characters
+    let chars = |byte: usize| text[..byte.min(text.len())].chars().count() + 1;
     let mut points = Vec::new();
     let mut offset = 0;
     let items: Vec<&str> = text.split(';').collect();
@@ -23,7 +26,7 @@ pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
         let mut coords = Vec::new();
         let mut c_off = start;
         for field in item.split(',') {
-            let pos = c_off + (field.len() - field.trim_start().len()) + 1;
+            let pos = chars(c_off + (field.len() - field.trim_start().len()));
             c_off += field.len() + 1;
             let f = field.trim();
             if f.is_empty() {
@@ -40,7 +43,7 @@ pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
         if coords.len() != 3 {
             return Err(format!(
                 "way-point {n} (character {}): {} coordinates, expected 3 (x,y,z)",
-                start + 1,
+                chars(start),
                 coords.len()
             ));
         }
