@@ -319,41 +319,54 @@ impl<M: FmuModel> Instance<M> {
         self.refresh_outputs()
     }
 
-    /// Read `vrs` into `out` (same length) through the typed slots.
+    /// Read `vrs` into `out` (same length) through the typed slots; a value
+    /// that fails `valid` means the model has failed.
     #[inline]
-    fn get_slots<T>(&mut self, vt: VariableType, pick: impl Fn(&Slots<M>) -> &SlotVec<M, T>, vrs: &[u32], out: &mut [T]) -> CallResult {
+    fn get_slots<T: Copy + std::fmt::Display>(
+        &mut self,
+        vt: VariableType,
+        pick: impl Fn(&Slots<M>) -> &SlotVec<M, T>,
+        vrs: &[u32],
+        out: &mut [T],
+        valid: impl Fn(T) -> bool,
+    ) -> CallResult {
         self.require_get()?;
         let slots = pick(&self.slots);
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             match slot(slots, vr) {
-                Some(s) => *o = (s.get)(&self.model),
+                Some(s) => {
+                    let v = (s.get)(&self.model);
+                    if !valid(v) {
+                        let row = s.row;
+                        return Err(self.invalid_output(row, &v.to_string()));
+                    }
+                    *o = v;
+                }
                 None => return Err(Self::unknown(vt, vr)),
             }
         }
         Ok(())
     }
 
+    #[cold]
+    fn invalid_output(&mut self, row: u16, value: &str) -> Fail {
+        self.phase = Phase::Error;
+        let name = M::VARIABLES[row as usize].name;
+        Fail::error(format!("output `{name}` = {value} at t = {} s is not finite: the model has failed", self.time))
+    }
+
     /// No Real that is not finite ever leaves the FMU: a model that produced
     /// one has failed (the error phase), and the call says which variable.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.get_slots(VariableType::Real, |s| &s.real, vrs, out)?;
-        if let Some(i) = out.iter().take(vrs.len()).position(|x| !x.is_finite()) {
-            self.phase = Phase::Error;
-            let name = slot(&self.slots.real, vrs[i]).map_or("?", |s| M::VARIABLES[s.row as usize].name);
-            return Err(Fail::error(format!(
-                "output `{name}` = {} at t = {} s is not finite: the model has failed",
-                out[i], self.time
-            )));
-        }
-        Ok(())
+        self.get_slots(VariableType::Real, |s| &s.real, vrs, out, |x: f64| x.is_finite())
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        self.get_slots(VariableType::Integer, |s| &s.integer, vrs, out)
+        self.get_slots(VariableType::Integer, |s| &s.integer, vrs, out, |_| true)
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        self.get_slots(VariableType::Boolean, |s| &s.boolean, vrs, out)
+        self.get_slots(VariableType::Boolean, |s| &s.boolean, vrs, out, |_| true)
     }
 
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
