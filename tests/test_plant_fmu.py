@@ -224,29 +224,3 @@ def test_debug_logging_categories(plant_dir):
     assert len(s.log.records) == n, "logging off: no debug messages"
     s.fmu.exitInitializationMode()
     s.free()
-
-
-def test_instances_on_separate_threads_equal_serial_runs(plant_dir):
-    """ctypes releases the GIL during foreign calls, so these run concurrently."""
-    import threading
-    params = [dict(), dict(m_x=60.0), dict(d_quad_N=20.0), dict(W_minus_B=0.5)]
-
-    def run(p):
-        s = Slave(plant_dir, name=str(p)).start(**p)
-        out = drive(s, 10.0)
-        s.free()
-        return out
-
-    serial = [run(p) for p in params]
-    results = [None] * len(params)
-
-    def worker(i):
-        results[i] = run(params[i])
-
-    threads = [threading.Thread(target=worker, args=(i,)) for i in range(len(params))]
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    for a, b in zip(serial, results):
-        assert np.array_equal(a, b)

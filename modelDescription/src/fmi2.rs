@@ -310,9 +310,5 @@ pub fn model_description_xml<M: Interface>(
         },
     };
 
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    root.serialize(ser).map_err(|e| TableError(format!("XML serialization failed: {e}")))?;
-    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
+    crate::xml_document(&root).map_err(TableError)
 }

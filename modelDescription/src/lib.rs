@@ -13,11 +13,13 @@
 
 pub mod fmi2;
 mod guid;
+mod xml;
 mod table;
 pub mod units;
 mod variable;
 
 pub use guid::{guid, interface_text};
+pub use xml::xml_document;
 pub use table::{check_table, TableError};
 pub use variable::{Access, Causality, Deps, Initial, Variability, Variable, VariableType};
 

@@ -259,14 +259,6 @@ struct DefaultExperiment {
     stop_time: f64,
 }
 
-fn to_xml<T: Serialize>(root: &T) -> Result<String, String> {
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    root.serialize(ser).map_err(|e| format!("XML: {e}"))?;
-    Ok(format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n"))
-}
-
 /// `SystemStructure.ssd` of the mission; FMUs under `resources/`.
 pub fn ssd(m: &Mission) -> Result<String, String> {
     let components = m
@@ -320,7 +312,7 @@ pub fn ssd(m: &Mission) -> Result<String, String> {
             }
         })
         .collect();
-    to_xml(&Ssd {
+    model_description::xml_document(&Ssd {
         ns_ssc: "http://ssp-standard.org/SSP1/SystemStructureCommon",
         ns_ssd: "http://ssp-standard.org/SSP1/SystemStructureDescription",
         ns_ssv: "http://ssp-standard.org/SSP1/SystemStructureParameterValues",
@@ -441,7 +433,7 @@ struct OspVariable {
 
 /// `OspSystemStructure.xml` of the mission, FMUs beside it.
 pub fn osp(m: &Mission) -> Result<String, String> {
-    to_xml(&Osp {
+    model_description::xml_document(&Osp {
         ns: "http://opensimulationplatform.com/MSMI/OSPSystemStructure",
         version: "0.1",
         start_time: m.start_time,
