@@ -109,3 +109,37 @@ fn the_paper_mission_completes_with_every_waypoint_in_order() {
     let t_done = t_done.expect("mission completes before 1500 s");
     assert!(t_done < 1500.0);
 }
+
+#[test]
+fn actuator_limits_saturate_the_commands_when_switched_on() {
+    let run = |limits: bool| {
+        let mut config = AutopilotConfig::default();
+        config.actuator_limits = limits;
+        config.surge.tau_max = 3.0;
+        config.heave.tau_max = 2.0;
+        config.yaw.tau_max = 0.5;
+        config.validate().unwrap();
+        let mut ap = Autopilot::new(config);
+        let mut plant = fmu_plant::Plant::default();
+        let mut peak = [0.0f64; 3];
+        for k in 0..20_000 {
+            let t = k as f64 * 0.01;
+            let c = ap.command(t, &Measurement { eta: plant.eta, nu: plant.nu }, &mut Vec::new());
+            for (p, tau) in peak.iter_mut().zip(c.tau()) {
+                *p = p.max(tau.abs());
+            }
+            ap.step(&c, 0.01);
+            let tau = Vector6::new(c.surge.tau, 0.0, c.heave.tau, 0.0, 0.0, c.yaw.tau);
+            plant.step(0.01, &tau, &fmu_plant::Vector3::zeros()).unwrap();
+        }
+        peak
+    };
+    let free = run(false);
+    let limited = run(true);
+    assert!(free[0] > 3.0 && free[1] > 2.0 && free[2] > 0.5, "the limits bind: {free:?}");
+    assert!(limited[0] <= 3.0 && limited[1] <= 2.0 && limited[2] <= 0.5, "{limited:?}");
+    let mut c = AutopilotConfig::default();
+    c.actuator_limits = true;
+    c.yaw.tau_max = 0.0;
+    assert!(c.validate().unwrap_err().contains("tau_max_N"));
+}
