@@ -16,14 +16,36 @@ use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 use std::path::PathBuf;
 
-/// Where in the calling sequence an instance is (FMI 2.0 CS state machine).
+/// Where in the calling sequence an instance is: the FMI 2.0 and 3.0 state
+/// machines of Co-Simulation (`StepMode`) and Model Exchange (`EventMode`,
+/// `ContinuousTimeMode`), which share every other phase.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Phase {
     Instantiated,
     InitializationMode,
     StepMode,
+    EventMode,
+    ContinuousTimeMode,
     Terminated,
     Error,
+}
+
+/// The interface an instance was created for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    CoSimulation,
+    ModelExchange,
+}
+
+/// What `fmi2NewDiscreteStates` / `fmi3UpdateDiscreteStates` report. The
+/// models have no discrete states and no events, so every flag is false.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct DiscreteStates {
+    pub need_update: bool,
+    pub terminate: bool,
+    pub nominals_changed: bool,
+    pub values_changed: bool,
+    pub next_event_time: Option<f64>,
 }
 
 /// Outcome of a call, independent of the FMI version.
@@ -65,6 +87,9 @@ const TIME_TOLERANCE: f64 = 1e-9;
 
 pub struct Instance<M: FmuModel> {
     name: String,
+    kind: Kind,
+    /// FMI 3.0 serves the independent variable `time` at this reference.
+    time_vr: Option<u32>,
     guid: String,
     sink: Box<dyn LogSink>,
     logging_on: bool,
@@ -96,6 +121,8 @@ impl<M: FmuModel> Instance<M> {
         let slots = Slots::new(M::VARIABLES);
         Instance {
             name: name.to_string(),
+            kind: Kind::CoSimulation,
+            time_vr: None,
             guid,
             sink,
             logging_on,
@@ -112,8 +139,25 @@ impl<M: FmuModel> Instance<M> {
         }
     }
 
+    /// Make this a Model Exchange instance (the binding checked that the
+    /// model has continuous states).
+    pub fn model_exchange(mut self) -> Self {
+        self.kind = Kind::ModelExchange;
+        self
+    }
+
+    /// Serve the independent variable `time` at value reference `vr`
+    /// (FMI 3.0 declares it).
+    pub fn with_time_variable(mut self, vr: u32) -> Self {
+        self.time_vr = Some(vr);
+        self
+    }
+
     pub fn name(&self) -> &str {
         &self.name
+    }
+    pub fn kind(&self) -> Kind {
+        self.kind
     }
     pub fn phase(&self) -> Phase {
         self.phase
@@ -235,13 +279,16 @@ impl<M: FmuModel> Instance<M> {
     pub fn exit_initialization_mode(&mut self) -> CallResult {
         self.require("exitInitializationMode", &[Phase::InitializationMode])?;
         self.model.exit_initialization(self.start_time).map_err(Fail::error)?;
-        self.phase = Phase::StepMode;
+        self.phase = match self.kind {
+            Kind::CoSimulation => Phase::StepMode,
+            Kind::ModelExchange => Phase::EventMode,
+        };
         self.outputs_stale = true;
         Ok(())
     }
 
     pub fn terminate(&mut self) -> CallResult {
-        self.require("terminate", &[Phase::StepMode])?;
+        self.require("terminate", &[Phase::StepMode, Phase::EventMode, Phase::ContinuousTimeMode])?;
         self.phase = Phase::Terminated;
         Ok(())
     }
@@ -298,7 +345,12 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn refresh_outputs(&mut self) -> CallResult {
-        if self.outputs_stale && matches!(self.phase, Phase::InitializationMode | Phase::StepMode) {
+        if self.outputs_stale
+            && matches!(
+                self.phase,
+                Phase::InitializationMode | Phase::StepMode | Phase::EventMode | Phase::ContinuousTimeMode
+            )
+        {
             let mut events = Events::default();
             let result = self.model.update_outputs(self.time, &mut events);
             self.log_events(&events);
@@ -314,13 +366,22 @@ impl<M: FmuModel> Instance<M> {
     fn require_get(&mut self) -> CallResult {
         self.require(
             "get",
-            &[Phase::InitializationMode, Phase::StepMode, Phase::Terminated, Phase::Error],
+            &[
+                Phase::InitializationMode,
+                Phase::StepMode,
+                Phase::EventMode,
+                Phase::ContinuousTimeMode,
+                Phase::Terminated,
+                Phase::Error,
+            ],
         )?;
         self.refresh_outputs()
     }
 
     /// Read `vrs` into `out` (same length) through the typed slots; a value
     /// that fails `valid` means the model has failed.
+    /// `generated` answers the value references that are not table rows
+    /// (FMI 3.0 `time`, state derivatives).
     #[inline]
     fn get_slots<T: Copy + std::fmt::Display>(
         &mut self,
@@ -329,6 +390,7 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[u32],
         out: &mut [T],
         valid: impl Fn(T) -> bool,
+        generated: impl Fn(&Self, u32) -> Option<CallResult<T>>,
     ) -> CallResult {
         self.require_get()?;
         let slots = pick(&self.slots);
@@ -342,10 +404,25 @@ impl<M: FmuModel> Instance<M> {
                     }
                     *o = v;
                 }
-                None => return Err(Self::unknown(vt, vr)),
+                None => match generated(self, vr) {
+                    Some(v) => *o = v?,
+                    None => return Err(Self::unknown(vt, vr)),
+                },
             }
         }
         Ok(())
+    }
+
+    /// The Reals that the description generates beside the table: `time`
+    /// (FMI 3.0) and `der(x)` of each continuous state.
+    #[cold]
+    fn generated_real(&self, vr: u32) -> Option<CallResult<f64>> {
+        if self.time_vr == Some(vr) {
+            return Some(Ok(self.time));
+        }
+        let i = M::STATES.iter().position(|s| s.derivative_vr == vr)?;
+        let mut dx = vec![0.0; M::STATES.len()];
+        Some(self.compute_derivatives(&mut dx).map(|()| dx[i]))
     }
 
     #[cold]
@@ -358,22 +435,22 @@ impl<M: FmuModel> Instance<M> {
     /// No Real that is not finite ever leaves the FMU: a model that produced
     /// one has failed (the error phase), and the call says which variable.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.get_slots(VariableType::Real, |s| &s.real, vrs, out, |x: f64| x.is_finite())
+        self.get_slots(VariableType::Real, |s| &s.real, vrs, out, |x: f64| x.is_finite(), Self::generated_real)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
-        self.get_slots(VariableType::Integer, |s| &s.integer, vrs, out, |_| true)
+        self.get_slots(VariableType::Integer, |s| &s.integer, vrs, out, |_| true, |_, _| None)
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
-        self.get_slots(VariableType::Boolean, |s| &s.boolean, vrs, out, |_| true)
+        self.get_slots(VariableType::Boolean, |s| &s.boolean, vrs, out, |_| true, |_, _| None)
     }
 
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
         self.require_get()?;
         vrs.iter()
             .map(|&vr| match self.slots.string.get(vr as usize).copied().flatten() {
-                Some((row, _, _)) => match &M::VARIABLES[row as usize].access {
+                Some((row, ..)) => match &M::VARIABLES[row as usize].access {
                     Access::String { get, .. } => Ok(get(&self.model)),
                     _ => unreachable!("indexed by type"),
                 },
@@ -383,11 +460,14 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// May a variable with these flags be set in the current phase?
+    /// Model Exchange: event mode takes what step mode takes (inputs and
+    /// tunable parameters); continuous-time mode only inputs.
     #[inline]
-    fn settable_now(&self, before_step: bool, in_step: bool) -> bool {
+    fn settable_now(&self, before_step: bool, in_step: bool, input: bool) -> bool {
         match self.phase {
             Phase::Instantiated | Phase::InitializationMode => before_step,
-            Phase::StepMode => in_step,
+            Phase::StepMode | Phase::EventMode => in_step,
+            Phase::ContinuousTimeMode => input,
             Phase::Terminated | Phase::Error => false,
         }
     }
@@ -418,7 +498,7 @@ impl<M: FmuModel> Instance<M> {
         let step_mode = self.phase == Phase::StepMode;
         for (&vr, &value) in vrs.iter().zip(values) {
             let s = slot(slots, vr).ok_or_else(|| Self::unknown(vt, vr))?;
-            let allowed = if step_mode { s.in_step } else { self.settable_now(s.before_step, s.in_step) };
+            let allowed = if step_mode { s.in_step } else { self.settable_now(s.before_step, s.in_step, s.input) };
             if !allowed {
                 return Err(self.not_settable(s.row));
             }
@@ -452,14 +532,14 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
         let mut candidate = self.model.clone();
         for (&vr, &value) in vrs.iter().zip(values) {
-            let (row, before_step, in_step) = self
+            let (row, before_step, in_step, input) = self
                 .slots
                 .string
                 .get(vr as usize)
                 .copied()
                 .flatten()
                 .ok_or_else(|| Self::unknown(VariableType::String, vr))?;
-            if !self.settable_now(before_step, in_step) {
+            if !self.settable_now(before_step, in_step, input) {
                 return Err(self.not_settable(row));
             }
             let v = &M::VARIABLES[row as usize];
@@ -471,6 +551,145 @@ impl<M: FmuModel> Instance<M> {
         self.model = candidate;
         self.outputs_stale = true;
         Ok(())
+    }
+
+    // ---- Model Exchange --------------------------------------------------
+
+    fn require_me(&self, call: &str, allowed: &[Phase]) -> CallResult {
+        if self.kind != Kind::ModelExchange {
+            return Err(Fail::error(format!("{call} is a Model Exchange function; this is a Co-Simulation instance")));
+        }
+        self.require(call, allowed)
+    }
+
+    /// The length the master passed must be the number of states.
+    fn check_states_len(n: usize, what: &str) -> CallResult {
+        let expected = M::STATES.len();
+        if n == expected {
+            Ok(())
+        } else {
+            Err(Fail::error(format!("{what} has {n} elements, but the model has {expected} continuous states")))
+        }
+    }
+
+    pub fn number_of_states(&self) -> usize {
+        M::STATES.len()
+    }
+
+    pub fn enter_event_mode(&mut self) -> CallResult {
+        self.require_me("enterEventMode", &[Phase::ContinuousTimeMode, Phase::EventMode])?;
+        self.phase = Phase::EventMode;
+        Ok(())
+    }
+
+    /// No discrete states, no time or state events: nothing to iterate.
+    pub fn update_discrete_states(&mut self) -> CallResult<DiscreteStates> {
+        self.require_me("updateDiscreteStates", &[Phase::EventMode])?;
+        self.refresh_outputs()?;
+        Ok(DiscreteStates::default())
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> CallResult {
+        self.require_me("enterContinuousTimeMode", &[Phase::EventMode])?;
+        self.phase = Phase::ContinuousTimeMode;
+        Ok(())
+    }
+
+    /// Returns (enter event mode, terminate simulation): never.
+    pub fn completed_integrator_step(&mut self) -> CallResult<(bool, bool)> {
+        self.require_me("completedIntegratorStep", &[Phase::ContinuousTimeMode])?;
+        Ok((false, false))
+    }
+
+    pub fn set_time(&mut self, t: f64) -> CallResult {
+        self.require_me("setTime", &[Phase::EventMode, Phase::ContinuousTimeMode])?;
+        if !t.is_finite() {
+            return Err(Fail::error(format!("time {t} is not finite")));
+        }
+        self.time = t;
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    /// All values are checked before any is taken.
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
+        self.require_me("setContinuousStates", &[Phase::EventMode, Phase::ContinuousTimeMode])?;
+        Self::check_states_len(x.len(), "the state vector")?;
+        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+            return Err(Fail::error(format!(
+                "state `{}` = {} is not finite; refused",
+                M::STATES[i].variable,
+                x[i]
+            )));
+        }
+        self.model.set_continuous_states(x);
+        self.outputs_stale = true;
+        Ok(())
+    }
+
+    const STATE_GETTERS: &'static [Phase] = &[
+        Phase::InitializationMode,
+        Phase::EventMode,
+        Phase::ContinuousTimeMode,
+        Phase::Terminated,
+        Phase::Error,
+    ];
+
+    pub fn get_continuous_states(&mut self, x: &mut [f64]) -> CallResult {
+        self.require_me("getContinuousStates", Self::STATE_GETTERS)?;
+        Self::check_states_len(x.len(), "the state vector")?;
+        self.refresh_outputs()?;
+        self.model.continuous_states(x);
+        Ok(())
+    }
+
+    /// Derivatives at the instance's time; a model failure (e.g. the pitch
+    /// singularity) or a non-finite result puts the instance in the error
+    /// phase, as a failed step does.
+    pub fn get_derivatives(&mut self, dx: &mut [f64]) -> CallResult {
+        self.require_me("getDerivatives", Self::STATE_GETTERS)?;
+        Self::check_states_len(dx.len(), "the derivative vector")?;
+        self.refresh_outputs()?;
+        let r = self.compute_derivatives(dx);
+        if r.is_err() {
+            self.phase = Phase::Error;
+        }
+        r
+    }
+
+    fn compute_derivatives(&self, dx: &mut [f64]) -> CallResult {
+        self.model
+            .derivatives(self.time, dx)
+            .map_err(|e| Fail::error(format!("derivatives at t = {} s: {e}", self.time)))?;
+        if let Some(i) = dx.iter().position(|v| !v.is_finite()) {
+            return Err(Fail::error(format!(
+                "der({}) = {} at t = {} s is not finite: the model has failed",
+                M::STATES[i].variable,
+                dx[i],
+                self.time
+            )));
+        }
+        Ok(())
+    }
+
+    pub fn get_nominals(&self, x: &mut [f64]) -> CallResult {
+        if self.kind != Kind::ModelExchange {
+            return Err(Fail::error("getNominalsOfContinuousStates is a Model Exchange function"));
+        }
+        Self::check_states_len(x.len(), "the nominal vector")?;
+        for (o, s) in x.iter_mut().zip(M::STATES) {
+            *o = s.nominal;
+        }
+        Ok(())
+    }
+
+    /// The models have no event indicators: only an empty array is right.
+    pub fn get_event_indicators(&self, n: usize) -> CallResult {
+        if n == 0 {
+            Ok(())
+        } else {
+            Err(Fail::error(format!("{n} event indicators asked for, but the model has none")))
+        }
     }
 
     // ---- FMU state -------------------------------------------------------
@@ -518,8 +737,10 @@ struct Slot<M, T> {
     set: Option<fn(&mut M, T)>,
     /// settable in Instantiated and InitializationMode
     before_step: bool,
-    /// settable in step mode
+    /// settable in step mode and event mode
     in_step: bool,
+    /// an input: settable in continuous-time mode
+    input: bool,
 }
 
 impl<M, T> Clone for Slot<M, T> {
@@ -537,7 +758,7 @@ struct Slots<M> {
     real: SlotVec<M, f64>,
     integer: SlotVec<M, i32>,
     boolean: SlotVec<M, bool>,
-    string: Vec<Option<(u16, bool, bool)>>,
+    string: Vec<Option<(u16, bool, bool, bool)>>,
 }
 
 fn put<T>(v: &mut Vec<Option<T>>, vr: u32, x: T) {
@@ -560,12 +781,13 @@ impl<M> Slots<M> {
             let in_step = v.is_settable()
                 && (v.causality == Causality::Input
                     || (v.causality == Causality::Parameter && v.variability == Variability::Tunable));
+            let input = v.is_settable() && v.causality == Causality::Input;
             let vr = v.value_reference;
             match &v.access {
-                Access::Real { get, set, .. } => put(&mut s.real, vr, Slot { row, get: *get, set: *set, before_step, in_step }),
-                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, get: *get, set: *set, before_step, in_step }),
-                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, get: *get, set: *set, before_step, in_step }),
-                Access::String { .. } => put(&mut s.string, vr, (row, before_step, in_step)),
+                Access::Real { get, set, .. } => put(&mut s.real, vr, Slot { row, get: *get, set: *set, before_step, in_step, input }),
+                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, get: *get, set: *set, before_step, in_step, input }),
+                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, get: *get, set: *set, before_step, in_step, input }),
+                Access::String { .. } => put(&mut s.string, vr, (row, before_step, in_step, input)),
             }
         }
         s

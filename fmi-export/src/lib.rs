@@ -5,22 +5,25 @@
 //!   It is safe Rust and knows nothing of C.
 //! * [`instance::Instance`] holds one FMU instance and enforces the calling
 //!   sequence; it is safe Rust, shared by every FMI version.
-//! * [`fmi2`] is the FMI 2.0 Co-Simulation binding: the C types, the only
-//!   `unsafe` code of the project, and the [`export_fmi2!`] macro that a
-//!   model's `cdylib` crate invokes once.
-//!
-//! FMI 3.0 and Model Exchange bindings are meant to sit beside `fmi2` over
-//! the same `Instance` and trait.
+//! * [`fmi2`] and [`fmi3`] are the FMI 2.0 and FMI 3.0 bindings
+//!   (Co-Simulation, and Model Exchange for a model with continuous
+//!   states): the C types and the [`export_fmi2!`] / [`export_fmi3!`]
+//!   macros that a model's `cdylib` crate invokes once each. With `ffi`,
+//!   the helpers they share, they hold the only `unsafe` code of the
+//!   project.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
+mod ffi;
 pub mod fmi2;
+pub mod fmi3;
 pub mod instance;
 mod model;
 mod snapshot;
 pub use snapshot::Snapshot;
 mod uri;
 
+pub use instance::{DiscreteStates, Kind};
 pub use model::{Events, FmuModel};
 pub use uri::resource_dir_from_uri;
 

@@ -33,4 +33,18 @@ pub trait FmuModel: Interface + Clone + Serialize + DeserializeOwned {
     /// Advance the model from `t` to `t + h`. On error the model should
     /// keep its last consistent state.
     fn do_step(&mut self, t: f64, h: f64, events: &mut Events) -> Result<(), String>;
+
+    // ---- Model Exchange: only for a model that lists `Interface::STATES`.
+    // The slices have one element per state, in the order of STATES.
+
+    /// Copy the continuous states into `x`.
+    fn continuous_states(&self, _x: &mut [f64]) {}
+
+    /// Take the continuous states from `x` (the master's integrator).
+    fn set_continuous_states(&mut self, _x: &[f64]) {}
+
+    /// The states' time derivatives at time `t`, with the inputs as set.
+    fn derivatives(&self, _t: f64, _dx: &mut [f64]) -> Result<(), String> {
+        Err("this model has no continuous states".into())
+    }
 }

@@ -7,7 +7,7 @@
 
 use crate::{Plant, Vector3, Vector6};
 use fmi_export::{Events, FmuModel};
-use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
+use model_description::{ContinuousState, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 
 /// The plant FMU's data: the plant and the inputs held over the step.
@@ -100,6 +100,25 @@ impl Interface for GannetPlantFmu {
         // --- integration ---
         V::real_parameter("h_max", 160, Some("s"), "Largest internal RK4 step; h_int = H / ceil(H / h_max)", |m| m.plant.params.h_max, |m, v| m.plant.params.h_max = v),
     ];
+
+    /// Model Exchange: the 12 states (eta, nu) in the order of
+    /// `Plant::state_vector`, derivatives der(x)..der(r) at 200..211.
+    /// Nominals: the mission's scale (tens of metres) for positions, 1 for
+    /// angles and linear velocities, 0.1 rad/s for the rates.
+    const STATES: &'static [ContinuousState] = &[
+        ContinuousState::new("x", 200, 10.0),
+        ContinuousState::new("y", 201, 10.0),
+        ContinuousState::new("z", 202, 10.0),
+        ContinuousState::new("phi", 203, 1.0),
+        ContinuousState::new("theta", 204, 1.0),
+        ContinuousState::new("psi", 205, 1.0),
+        ContinuousState::new("u", 206, 1.0),
+        ContinuousState::new("v", 207, 1.0),
+        ContinuousState::new("w", 208, 1.0),
+        ContinuousState::new("p", 209, 0.1),
+        ContinuousState::new("q", 210, 0.1),
+        ContinuousState::new("r", 211, 0.1),
+    ];
 }
 
 impl FmuModel for GannetPlantFmu {
@@ -121,5 +140,20 @@ impl FmuModel for GannetPlantFmu {
 
     fn do_step(&mut self, _t: f64, h: f64, _events: &mut Events) -> Result<(), String> {
         self.plant.step(h, &self.tau, &self.current).map_err(|e| e.to_string())
+    }
+
+    /// Model Exchange: the states in the order of `STATES` (η, then ν).
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.copy_from_slice(&self.plant.state_vector());
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.plant.set_state_vector(x);
+    }
+
+    fn derivatives(&self, _t: f64, dx: &mut [f64]) -> Result<(), String> {
+        let d = self.plant.state_derivative(&self.tau, &self.current).map_err(|e| e.to_string())?;
+        dx.copy_from_slice(&d);
+        Ok(())
     }
 }

@@ -76,6 +76,31 @@ impl Plant {
         self.nu = self.params.nu0;
     }
 
+    /// (η, ν) stacked: the 12 continuous states in Model Exchange order.
+    pub fn state_vector(&self) -> [f64; 12] {
+        let mut x = [0.0; 12];
+        x[..6].copy_from_slice(self.eta.as_slice());
+        x[6..].copy_from_slice(self.nu.as_slice());
+        x
+    }
+
+    /// Take (η, ν) from a Model Exchange integrator (12 values).
+    pub fn set_state_vector(&mut self, x: &[f64]) {
+        self.eta = Vector6::from_column_slice(&x[..6]);
+        self.nu = Vector6::from_column_slice(&x[6..12]);
+    }
+
+    /// ẋ = (η̇, ν̇) at the current state, with τ and the current held: the
+    /// right-hand side that [`Plant::step`] integrates (kinematics eq. (2),
+    /// dynamics eq. (1) of Appendix A), for a master's own solver.
+    pub fn state_derivative(&self, tau: &Vector6, current_ned: &Vector3) -> Result<[f64; 12], PlantError> {
+        let x = State::from_column_slice(&self.state_vector());
+        let dx = self.derivative(&x, tau, current_ned)?;
+        let mut out = [0.0; 12];
+        out.copy_from_slice(dx.as_slice());
+        Ok(out)
+    }
+
     fn derivative(&self, x: &State, tau: &Vector6, current: &Vector3) -> Result<State, PlantError> {
         let eta: Vector6 = x.fixed_rows::<6>(0).into();
         let nu: Vector6 = x.fixed_rows::<6>(6).into();

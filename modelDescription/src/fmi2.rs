@@ -1,11 +1,11 @@
-//! `modelDescription.xml` for FMI 2.0 Co-Simulation, written with serde and
+//! `modelDescription.xml` for FMI 2.0 Co-Simulation (and Model Exchange for
+//! a model with continuous states), written with serde and
 //! quick-xml from the variable table.
 
-use crate::{
-    check_table, guid, units, Access, Deps, Interface, TableError, Variable, LOG_CATEGORIES,
-};
+use crate::shared::{default_experiment, log_categories, real_text, unit_definitions};
+use crate::shared::{DefaultExperiment, LogCategories, UnitDefinitions};
+use crate::{check_table, guid, Access, Deps, Interface, TableError, Variable};
 use serde::Serialize;
-use std::collections::BTreeSet;
 
 /// What the FMI layer can do; the XML declares it and the layer keeps it.
 #[derive(Debug, Clone, Copy)]
@@ -35,6 +35,8 @@ struct Root {
     naming: &'static str,
     #[serde(rename = "@numberOfEventIndicators")]
     event_indicators: u32,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange>,
     #[serde(rename = "CoSimulation")]
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions")]
@@ -67,58 +69,24 @@ struct CoSimulation {
     directional_derivative: bool,
 }
 
+/// Declared only by models with continuous states; same binary as
+/// Co-Simulation.
 #[derive(Serialize)]
-struct UnitDefinitions {
-    #[serde(rename = "Unit")]
-    units: Vec<Unit>,
-}
-
-#[derive(Serialize)]
-struct Unit {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "BaseUnit")]
-    base: BaseUnit,
-}
-
-#[derive(Serialize)]
-struct BaseUnit {
-    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
-    kg: i8,
-    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
-    m: i8,
-    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
-    s: i8,
-    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
-    rad: i8,
-}
-
-fn is_zero(x: &i8) -> bool {
-    *x == 0
-}
-
-#[derive(Serialize)]
-struct LogCategories {
-    #[serde(rename = "Category")]
-    categories: Vec<Category>,
-}
-
-#[derive(Serialize)]
-struct Category {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: &'static str,
-}
-
-#[derive(Serialize)]
-struct DefaultExperiment {
-    #[serde(rename = "@startTime")]
-    start_time: f64,
-    #[serde(rename = "@stopTime")]
-    stop_time: f64,
-    #[serde(rename = "@stepSize")]
-    step_size: f64,
+struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@completedIntegratorStepNotNeeded")]
+    completed_step_not_needed: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_functions: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
 }
 
 #[derive(Serialize)]
@@ -130,11 +98,11 @@ struct ModelVariables {
 #[derive(Serialize)]
 struct ScalarVariable {
     #[serde(rename = "@name")]
-    name: &'static str,
+    name: String,
     #[serde(rename = "@valueReference")]
     value_reference: u32,
     #[serde(rename = "@description")]
-    description: &'static str,
+    description: String,
     #[serde(rename = "@causality")]
     causality: &'static str,
     #[serde(rename = "@variability")]
@@ -152,6 +120,11 @@ enum Typed {
         unit: Option<&'static str>,
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<String>,
+        #[serde(rename = "@nominal", skip_serializing_if = "Option::is_none")]
+        nominal: Option<String>,
+        /// For a state derivative: the 1-based index of its state.
+        #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+        derivative: Option<usize>,
     },
     Integer {
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
@@ -171,6 +144,8 @@ enum Typed {
 struct ModelStructure {
     #[serde(rename = "Outputs", skip_serializing_if = "Option::is_none")]
     outputs: Option<Unknowns>,
+    #[serde(rename = "Derivatives", skip_serializing_if = "Option::is_none")]
+    derivatives: Option<Unknowns>,
     #[serde(rename = "InitialUnknowns", skip_serializing_if = "Option::is_none")]
     initial_unknowns: Option<Unknowns>,
 }
@@ -189,18 +164,14 @@ struct Unknown {
     dependencies: Option<String>,
 }
 
-/// Real start values are written in Rust's shortest round-trip form, so the
-/// XML and the binary hold the same double.
-fn real_text(x: f64) -> String {
-    format!("{x:?}")
-}
-
-fn typed<M: Interface>(v: &Variable<M>, start: &M) -> Typed {
+fn typed<M: Interface>(row: usize, v: &Variable<M>, start: &M) -> Typed {
     let with_start = v.has_start();
     match &v.access {
         Access::Real { unit, get, .. } => Typed::Real {
             unit: *unit,
             start: with_start.then(|| real_text(get(start))),
+            nominal: crate::state_of_row::<M>(row).map(|i| real_text(M::STATES[i].nominal)),
+            derivative: None,
         },
         Access::Integer { get, .. } => Typed::Integer { start: with_start.then(|| get(start)) },
         Access::Boolean { get, .. } => Typed::Boolean { start: with_start.then(|| get(start)) },
@@ -213,11 +184,13 @@ fn index_of<M: Interface>(name: &str) -> usize {
     M::VARIABLES.iter().position(|v| v.name == name).expect("checked by check_table") + 1
 }
 
-fn deps_text<M: Interface>(deps: Deps) -> Option<String> {
+/// `dependencies` of an unknown; `own_state` adds the unknown itself when
+/// it is a continuous state (a known of `Outputs` and `Derivatives`).
+fn deps_text<M: Interface>(deps: Deps, own_state: Option<usize>) -> Option<String> {
     match deps {
         Deps::All => None,
         Deps::On(list) => {
-            let mut idx: Vec<usize> = list.iter().map(|n| index_of::<M>(n)).collect();
+            let mut idx: Vec<usize> = list.iter().map(|n| index_of::<M>(n)).chain(own_state).collect();
             idx.sort_unstable();
             Some(idx.iter().map(usize::to_string).collect::<Vec<_>>().join(" "))
         }
@@ -234,41 +207,55 @@ pub fn model_description_xml<M: Interface>(
     let start = M::default();
     let vars = M::VARIABLES;
 
-    let used_units: BTreeSet<&'static str> = vars.iter().filter_map(|v| v.unit()).collect();
-    let unit_definitions = UnitDefinitions {
-        units: used_units
-            .into_iter()
-            .map(|name| {
-                let b = units::base_unit(name).expect("checked by check_table");
-                Unit { name, base: BaseUnit { kg: b.kg, m: b.m, s: b.s, rad: b.rad } }
-            })
-            .collect(),
-    };
-
-    let variables = vars
+    let mut variables: Vec<ScalarVariable> = vars
         .iter()
-        .map(|v| ScalarVariable {
-            name: v.name,
+        .enumerate()
+        .map(|(row, v)| ScalarVariable {
+            name: v.name.to_string(),
             value_reference: v.value_reference,
-            description: v.description,
+            description: v.description.to_string(),
             causality: v.causality.as_str(),
             variability: v.variability.as_str(),
             initial: v.initial.map(|i| i.as_str()),
-            typed: typed(v, &start),
+            typed: typed(row, v, &start),
         })
         .collect();
+    // the derivatives follow the table: der(x) of STATES[i] has index
+    // vars.len() + i + 1
+    for s in M::STATES {
+        let (state_row, _) = s.state_variable::<M>().expect("checked by check_table");
+        variables.push(ScalarVariable {
+            name: s.derivative_name(),
+            value_reference: s.derivative_vr,
+            description: s.derivative_description(),
+            causality: "local",
+            variability: "continuous",
+            initial: None,
+            typed: Typed::Real {
+                unit: s.derivative_unit::<M>(),
+                start: None,
+                nominal: None,
+                derivative: Some(state_row + 1),
+            },
+        });
+    }
+    let derivative_index = |i: usize| vars.len() + i + 1;
+    let own_state = |row: usize| crate::state_of_row::<M>(row).map(|_| row + 1);
 
     let outputs: Vec<Unknown> = vars
         .iter()
         .enumerate()
         .filter(|(_, v)| v.causality == crate::Causality::Output)
-        .map(|(i, v)| Unknown { index: i + 1, dependencies: deps_text::<M>(v.output_deps) })
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: deps_text::<M>(v.output_deps, own_state(i)) })
         .collect();
+    let derivatives: Vec<Unknown> =
+        (0..M::STATES.len()).map(|i| Unknown { index: derivative_index(i), dependencies: None }).collect();
     let initial_unknowns: Vec<Unknown> = vars
         .iter()
         .enumerate()
         .filter(|(_, v)| v.is_initial_unknown())
-        .map(|(i, v)| Unknown { index: i + 1, dependencies: deps_text::<M>(v.initial_deps) })
+        .map(|(i, v)| Unknown { index: i + 1, dependencies: deps_text::<M>(v.initial_deps, None) })
+        .chain((0..M::STATES.len()).map(|i| Unknown { index: derivative_index(i), dependencies: None }))
         .collect();
 
     let root = Root {
@@ -281,6 +268,15 @@ pub fn model_description_xml<M: Interface>(
         generation_tool: generation_tool.to_string(),
         naming: "flat",
         event_indicators: 0,
+        model_exchange: (!M::STATES.is_empty()).then_some(ModelExchange {
+            model_identifier: info.model_identifier,
+            completed_step_not_needed: true,
+            once_per_process: false,
+            no_memory_functions: true,
+            get_set_state: caps.can_get_and_set_fmu_state,
+            serialize_state: caps.can_serialize_fmu_state,
+            directional_derivative: false,
+        }),
         co_simulation: CoSimulation {
             model_identifier: info.model_identifier,
             variable_step: true,
@@ -290,21 +286,13 @@ pub fn model_description_xml<M: Interface>(
             serialize_state: caps.can_serialize_fmu_state,
             directional_derivative: false,
         },
-        unit_definitions,
-        log_categories: LogCategories {
-            categories: LOG_CATEGORIES
-                .iter()
-                .map(|(name, description)| Category { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperiment {
-            start_time: info.default_experiment.start_time,
-            stop_time: info.default_experiment.stop_time,
-            step_size: info.default_experiment.step_size,
-        },
+        unit_definitions: unit_definitions::<M>(),
+        log_categories: log_categories(),
+        default_experiment: default_experiment::<M>(),
         model_variables: ModelVariables { variables },
         model_structure: ModelStructure {
             outputs: (!outputs.is_empty()).then_some(Unknowns { unknowns: outputs }),
+            derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
             initial_unknowns: (!initial_unknowns.is_empty())
                 .then_some(Unknowns { unknowns: initial_unknowns }),
         },

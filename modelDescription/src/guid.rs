@@ -34,6 +34,9 @@ pub fn interface_text<M: Interface>() -> String {
             v.initial_deps,
         );
     }
+    for st in M::STATES {
+        let _ = writeln!(s, "state|{}|{}|{:e}", st.variable, st.derivative_vr, st.nominal);
+    }
     s
 }
 

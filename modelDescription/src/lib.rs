@@ -9,10 +9,16 @@
 //! the two can never disagree. Start values are read from the model's
 //! `Default`, through the same getters.
 //!
+//! [`fmi3::model_description_xml`] writes the FMI 3.0 one from the same
+//! table, with the same names and value references.
+//!
 //! This crate knows nothing of C, pointers or AUVs.
 
 pub mod fmi2;
+pub mod fmi3;
 mod guid;
+mod shared;
+mod state;
 mod xml;
 mod table;
 pub mod units;
@@ -20,6 +26,7 @@ mod variable;
 
 pub use guid::{guid, interface_text};
 pub use xml::xml_document;
+pub use state::{state_of_row, ContinuousState};
 pub use table::{check_table, TableError};
 pub use variable::{Access, Causality, Deps, Initial, Variability, Variable, VariableType};
 
@@ -59,4 +66,11 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 pub trait Interface: Default + Sized + 'static {
     const INFO: ModelInfo;
     const VARIABLES: &'static [Variable<Self>];
+    /// Continuous-time states, for Model Exchange; none by default (the
+    /// model is then Co-Simulation only).
+    const STATES: &'static [ContinuousState] = &[];
 }
+
+/// The value reference of the independent variable `time` in FMI 3.0; no
+/// table variable may use it.
+pub const TIME_VALUE_REFERENCE: u32 = 0;

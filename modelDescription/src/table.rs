@@ -48,8 +48,12 @@ pub fn check_table<M: Interface>() -> Result<(), TableError> {
         if !names.insert(v.name) {
             return err(v, "name is not unique");
         }
-        if !refs.insert((v.var_type(), v.value_reference)) {
-            return err(v, "value reference is used twice for the same type");
+        // unique across types, as FMI 3.0 requires (FMI 2.0 only per type)
+        if !refs.insert(v.value_reference) {
+            return err(v, "value reference is used twice");
+        }
+        if v.value_reference == crate::TIME_VALUE_REFERENCE {
+            return err(v, "value reference 0 is the FMI 3.0 `time`");
         }
         if v.causality == Causality::Input && v.initial.is_some() {
             return err(v, "an FMI 2.0 input carries no `initial` attribute");
@@ -90,6 +94,38 @@ pub fn check_table<M: Interface>() -> Result<(), TableError> {
                     }
                 }
             }
+        }
+    }
+    check_states::<M>(&mut refs)
+}
+
+/// Every state names a continuous Real output or local of the table, once,
+/// with a unit that has a per-second unit, a positive nominal and a fresh
+/// derivative value reference.
+fn check_states<M: Interface>(refs: &mut HashSet<u32>) -> Result<(), TableError> {
+    let mut seen = HashSet::new();
+    for s in M::STATES {
+        let err = |what: &str| Err(TableError(format!("state `{}`: {what}", s.variable)));
+        let Some((_, v)) = s.state_variable::<M>() else {
+            return err("is not a variable of the table");
+        };
+        if !seen.insert(s.variable) {
+            return err("is listed twice");
+        }
+        if v.var_type() != VariableType::Real || v.variability != Variability::Continuous {
+            return err("a state must be a continuous Real");
+        }
+        if !matches!(v.causality, Causality::Output | Causality::Local) {
+            return err("a state must be an output or a local");
+        }
+        if v.unit().is_some() && s.derivative_unit::<M>().is_none() {
+            return err("its unit has no per-second unit in units::UNITS");
+        }
+        if !(s.nominal.is_finite() && s.nominal > 0.0) {
+            return err("nominal must be finite and > 0");
+        }
+        if s.derivative_vr == crate::TIME_VALUE_REFERENCE || !refs.insert(s.derivative_vr) {
+            return err("the derivative's value reference is 0 or already used");
         }
     }
     Ok(())

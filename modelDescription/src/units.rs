@@ -40,3 +40,11 @@ pub const UNITS: &[(&str, BaseUnit)] = &[
 pub fn base_unit(name: &str) -> Option<BaseUnit> {
     UNITS.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
 }
+
+/// The unit whose base-unit exponents are those of `name` per second
+/// (m → m/s, rad/s → rad/s2), for state derivatives.
+pub fn per_second(name: &str) -> Option<&'static str> {
+    let b = base_unit(name)?;
+    let want = BaseUnit { s: b.s - 1, ..b };
+    UNITS.iter().find(|(_, u)| *u == want).map(|(n, _)| *n)
+}

@@ -6,7 +6,7 @@ pub mod system_files;
 
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
-use model_description::{fmi2, Interface};
+use model_description::{fmi2, fmi3, Interface};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -16,6 +16,7 @@ use std::process::Command;
 pub struct FmuTarget {
     pub package: &'static str,
     pub model_description: fn() -> Result<String, String>,
+    pub model_description_fmi3: fn() -> Result<String, String>,
     pub documentation: fn() -> String,
     pub model_identifier: &'static str,
     pub ports: fn() -> Vec<system_files::Port>,
@@ -26,6 +27,10 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
         package,
         model_description: || {
             fmi2::model_description_xml::<M>(fmi_export::fmi2::CAPABILITIES, &generation_tool())
+                .map_err(|e| e.to_string())
+        },
+        model_description_fmi3: || {
+            fmi3::model_description_xml::<M>(fmi_export::fmi3::CAPABILITIES, &generation_tool())
                 .map_err(|e| e.to_string())
         },
         documentation: docs::page::<M>,
@@ -75,7 +80,11 @@ pub fn build_all(out: &Path) -> Result<Vec<Written>, String> {
     }
     fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
     let lib_dir = target_dir().join("release");
-    let mut written = targets.iter().map(|t| pack(t, &lib_dir, out)).collect::<Result<Vec<_>, _>>()?;
+    let mut written = Vec::new();
+    for t in &targets {
+        written.push(pack(t, &lib_dir, out, Standard::Fmi2)?);
+        written.push(pack(t, &lib_dir, out, Standard::Fmi3)?);
+    }
     written.extend(mission_files(&targets, &workspace_root().join("missions/paper.toml"), out)?);
     Ok(written)
 }
@@ -101,17 +110,47 @@ pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result
     Ok(vec![ssp, osp])
 }
 
-/// Write `<out>/<modelIdentifier>.fmu` from a built library.
-pub fn pack(t: &FmuTarget, lib_dir: &Path, out: &Path) -> Result<Written, String> {
+/// Which FMI standard an archive follows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Standard {
+    Fmi2,
+    Fmi3,
+}
+
+impl Standard {
+    /// `GannetPlant.fmu` (FMI 2.0) and `GannetPlant-fmi3.fmu` (FMI 3.0).
+    pub fn file_name(self, model_identifier: &str) -> String {
+        match self {
+            Standard::Fmi2 => format!("{model_identifier}.fmu"),
+            Standard::Fmi3 => format!("{model_identifier}-fmi3.fmu"),
+        }
+    }
+
+    /// The platform folder under `binaries/` for Linux x86-64.
+    pub fn platform_dir(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "linux64",
+            Standard::Fmi3 => "x86_64-linux",
+        }
+    }
+}
+
+/// Write `<out>/<modelIdentifier>.fmu` (or `-fmi3.fmu`) from a built
+/// library. The same library serves both standards: it exports the FMI 2.0
+/// and the FMI 3.0 functions, whose names do not overlap.
+pub fn pack(t: &FmuTarget, lib_dir: &Path, out: &Path, standard: Standard) -> Result<Written, String> {
     let lib = lib_dir.join(format!("lib{}.so", t.model_identifier));
     let binary = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
-    let xml = (t.model_description)()?;
+    let xml = match standard {
+        Standard::Fmi2 => (t.model_description)()?,
+        Standard::Fmi3 => (t.model_description_fmi3)()?,
+    };
     let files: Vec<(String, Vec<u8>)> = vec![
         ("modelDescription.xml".into(), xml.into_bytes()),
-        (format!("binaries/linux64/{}.so", t.model_identifier), binary),
+        (format!("binaries/{}/{}.so", standard.platform_dir(), t.model_identifier), binary),
         ("documentation/index.html".into(), (t.documentation)().into_bytes()),
     ];
-    write_zip(&out.join(format!("{}.fmu", t.model_identifier)), &files)
+    write_zip(&out.join(standard.file_name(t.model_identifier)), &files)
 }
 
 /// Write a zip archive to a temporary name and rename it into place, so a

@@ -1,8 +1,9 @@
-//! The `export_fmi2!` macro: every FMI 2.0 common and Co-Simulation entry
-//! point, each one call into [`abi`](super::abi).
+//! The `export_fmi2!` macro: every FMI 2.0 entry point (common,
+//! Co-Simulation and Model Exchange), each one call into [`abi`](super::abi).
 
-/// Export `$model` as an FMI 2.0 Co-Simulation FMU. Invoke once, in the
-/// model's `cdylib` crate.
+/// Export `$model` as an FMI 2.0 FMU: Co-Simulation, and Model Exchange if
+/// it lists continuous states (`fmi2Instantiate` refuses `fmi2ModelExchange`
+/// otherwise). Invoke once, in the model's `cdylib` crate.
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
@@ -225,6 +226,67 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetStringStatus(c: Fmi2Component, kind: Fmi2StatusKind, v: *mut Fmi2String) -> Fmi2Status {
                 // SAFETY: see above.
                 unsafe { abi::get_status_value::<M, Fmi2String>(c, "fmi2GetStringStatus", kind, v, |_, _| None) }
+            }
+            // ---- Model Exchange ----
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::simple_call::<M>(c, "fmi2EnterEventMode", |i| i.enter_event_mode()) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: Fmi2Component, info: *mut Fmi2EventInfo) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::new_discrete_states::<M>(c, info) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: Fmi2Component) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::simple_call::<M>(c, "fmi2EnterContinuousTimeMode", |i| i.enter_continuous_time_mode()) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(c: Fmi2Component, no_prior: Fmi2Boolean, enter_event_mode: *mut Fmi2Boolean, terminate: *mut Fmi2Boolean) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::completed_integrator_step::<M>(c, no_prior, enter_event_mode, terminate) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: Fmi2Component, t: Fmi2Real) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::set_time::<M>(c, t) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(c: Fmi2Component, x: *const Fmi2Real, n: size_t) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::vector_in::<M>(c, "fmi2SetContinuousStates", x, n, |i, x| i.set_continuous_states(x)) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(c: Fmi2Component, dx: *mut Fmi2Real, n: size_t) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::vector_out::<M>(c, "fmi2GetDerivatives", dx, n, |i, dx| i.get_derivatives(dx)) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(c: Fmi2Component, _z: *mut Fmi2Real, n: size_t) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::get_event_indicators::<M>(c, n) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(c: Fmi2Component, x: *mut Fmi2Real, n: size_t) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::vector_out::<M>(c, "fmi2GetContinuousStates", x, n, |i, x| i.get_continuous_states(x)) }
+            }
+
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(c: Fmi2Component, x: *mut Fmi2Real, n: size_t) -> Fmi2Status {
+                // SAFETY: see above.
+                unsafe { abi::vector_out::<M>(c, "fmi2GetNominalsOfContinuousStates", x, n, |i, x| i.get_nominals(x)) }
             }
         };
     };

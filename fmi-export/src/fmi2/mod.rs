@@ -1,7 +1,8 @@
-//! FMI 2.0 Co-Simulation binding.
+//! FMI 2.0 binding: Co-Simulation, and Model Exchange for a model with
+//! continuous states.
 //!
 //! [`export_fmi2!`](crate::export_fmi2) defines every function of the FMI 2.0
-//! common and Co-Simulation API as `#[no_mangle] extern "C"`, each a single
+//! API (common, Co-Simulation, Model Exchange) as `#[no_mangle] extern "C"`, each a single
 //! call into [`abi`], which converts the C arguments, catches panics and
 //! calls the safe [`Instance`](crate::instance::Instance).
 

@@ -1,0 +1,32 @@
+//! FMI 3.0 binding: Co-Simulation, and Model Exchange for a model with
+//! continuous states.
+//!
+//! [`export_fmi3!`](crate::export_fmi3) defines every function of the FMI 3.0
+//! API, each a single call into [`abi`]. What the models do not have
+//! (Float32, 8/16/64-bit integers, Binary, clocks, configuration mode,
+//! directional derivatives, Scheduled Execution) is refused with
+//! `fmi3Error` and a logged reason; a call naming no variable of such a
+//! type is accepted, as there is nothing to do.
+
+pub mod abi;
+mod export;
+pub mod types;
+
+use crate::instance::Status;
+use types::*;
+
+/// What this binding declares in the model description.
+pub const CAPABILITIES: model_description::fmi2::Capabilities = model_description::fmi2::Capabilities {
+    can_get_and_set_fmu_state: true,
+    can_serialize_fmu_state: true,
+};
+
+pub(crate) fn status_code(s: Status) -> Fmi3Status {
+    match s {
+        Status::Ok => FMI3_OK,
+        Status::Warning => FMI3_WARNING,
+        Status::Discard => FMI3_DISCARD,
+        Status::Error => FMI3_ERROR,
+        Status::Fatal => FMI3_FATAL,
+    }
+}

@@ -1,0 +1,288 @@
+//! `modelDescription.xml` for FMI 3.0 Co-Simulation (and Model Exchange for
+//! a model with continuous states), written with serde and quick-xml from
+//! the same table as FMI 2.0: the same names, value references, units and
+//! start values, so a system wired by name works with either.
+//!
+//! What differs from FMI 2.0: `instantiationToken` (the same GUID), typed
+//! elements (`Float64`, `Int32`, `Boolean`, `String` with a `Start`
+//! child), the independent variable `time` (value reference 0), and
+//! `ModelStructure` naming variables by value reference.
+
+use crate::fmi2::Capabilities;
+use crate::shared::{default_experiment, log_categories, real_text, unit_definitions};
+use crate::shared::{DefaultExperiment, LogCategories, UnitDefinitions};
+use crate::{check_table, guid, state_of_row, Access, Causality, Deps, Interface, TableError, Variable};
+use crate::TIME_VALUE_REFERENCE;
+use serde::Serialize;
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct Root {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@instantiationToken")]
+    instantiation_token: String,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@author")]
+    author: &'static str,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
+    model_exchange: Option<ModelExchange>,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulation,
+    #[serde(rename = "UnitDefinitions")]
+    unit_definitions: UnitDefinitions,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategories,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperiment,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariables,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructure,
+}
+
+#[derive(Serialize)]
+struct ModelExchange {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canGetAndSetFMUState")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUState")]
+    serialize_state: bool,
+    #[serde(rename = "@needsCompletedIntegratorStep")]
+    needs_completed_step: bool,
+}
+
+#[derive(Serialize)]
+struct CoSimulation {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canGetAndSetFMUState")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUState")]
+    serialize_state: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@hasEventMode")]
+    has_event_mode: bool,
+}
+
+#[derive(Serialize)]
+struct ModelVariables {
+    #[serde(rename = "$value")]
+    variables: Vec<Var>,
+}
+
+/// The element name is the FMI 3.0 type.
+#[derive(Serialize)]
+enum Var {
+    Float64(Scalar),
+    Int32(Scalar),
+    Boolean(Scalar),
+    String(Scalar),
+}
+
+#[derive(Serialize)]
+struct Scalar {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@description")]
+    description: String,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+    unit: Option<&'static str>,
+    #[serde(rename = "@nominal", skip_serializing_if = "Option::is_none")]
+    nominal: Option<String>,
+    /// For a state derivative: the value reference of its state.
+    #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
+    derivative: Option<u32>,
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
+    /// Strings carry their start value as a child element.
+    #[serde(rename = "Start", skip_serializing_if = "Option::is_none")]
+    start_element: Option<StartValue>,
+}
+
+#[derive(Serialize)]
+struct StartValue {
+    #[serde(rename = "@value")]
+    value: String,
+}
+
+#[derive(Serialize)]
+struct ModelStructure {
+    #[serde(rename = "Output")]
+    outputs: Vec<Unknown>,
+    #[serde(rename = "ContinuousStateDerivative")]
+    derivatives: Vec<Unknown>,
+    #[serde(rename = "InitialUnknown")]
+    initial_unknowns: Vec<Unknown>,
+}
+
+#[derive(Serialize)]
+struct Unknown {
+    #[serde(rename = "@valueReference")]
+    value_reference: u32,
+    #[serde(rename = "@dependencies", skip_serializing_if = "Option::is_none")]
+    dependencies: Option<String>,
+}
+
+fn vr_of<M: Interface>(name: &str) -> u32 {
+    M::VARIABLES.iter().find(|v| v.name == name).expect("checked by check_table").value_reference
+}
+
+/// `dependencies` as value references; `own_state` adds the unknown itself
+/// when it is a continuous state (a known of outputs and derivatives).
+fn deps_text<M: Interface>(deps: Deps, own_state: Option<u32>) -> Option<String> {
+    match deps {
+        Deps::All => None,
+        Deps::On(list) => {
+            let mut vrs: Vec<u32> = list.iter().map(|n| vr_of::<M>(n)).chain(own_state).collect();
+            vrs.sort_unstable();
+            Some(vrs.iter().map(u32::to_string).collect::<Vec<_>>().join(" "))
+        }
+    }
+}
+
+fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M) -> Var {
+    let with_start = v.has_start();
+    let mut s = Scalar {
+        name: v.name.to_string(),
+        value_reference: v.value_reference,
+        description: v.description.to_string(),
+        causality: v.causality.as_str(),
+        variability: v.variability.as_str(),
+        initial: v.initial.map(|i| i.as_str()),
+        unit: v.unit(),
+        nominal: state_of_row::<M>(row).map(|i| real_text(M::STATES[i].nominal)),
+        derivative: None,
+        start: None,
+        start_element: None,
+    };
+    match &v.access {
+        Access::Real { get, .. } => {
+            s.start = with_start.then(|| real_text(get(start)));
+            Var::Float64(s)
+        }
+        Access::Integer { get, .. } => {
+            s.start = with_start.then(|| get(start).to_string());
+            Var::Int32(s)
+        }
+        Access::Boolean { get, .. } => {
+            s.start = with_start.then(|| get(start).to_string());
+            Var::Boolean(s)
+        }
+        Access::String { get, .. } => {
+            s.start_element = with_start.then(|| StartValue { value: get(start) });
+            Var::String(s)
+        }
+    }
+}
+
+/// The complete FMI 3.0 `modelDescription.xml` text.
+pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: &str) -> Result<String, TableError> {
+    check_table::<M>()?;
+    let info = M::INFO;
+    let start = M::default();
+    let vars = M::VARIABLES;
+
+    let time = Scalar {
+        name: "time".into(),
+        value_reference: TIME_VALUE_REFERENCE,
+        description: "Simulation time".into(),
+        causality: "independent",
+        variability: "continuous",
+        initial: None,
+        unit: None,
+        nominal: None,
+        derivative: None,
+        start: None,
+        start_element: None,
+    };
+    let mut variables = vec![Var::Float64(time)];
+    variables.extend(vars.iter().enumerate().map(|(row, v)| scalar(row, v, &start)));
+    for s in M::STATES {
+        let (_, state) = s.state_variable::<M>().expect("checked by check_table");
+        variables.push(Var::Float64(Scalar {
+            name: s.derivative_name(),
+            value_reference: s.derivative_vr,
+            description: s.derivative_description(),
+            causality: "local",
+            variability: "continuous",
+            initial: None,
+            unit: s.derivative_unit::<M>(),
+            nominal: None,
+            derivative: Some(state.value_reference),
+            start: None,
+            start_element: None,
+        }));
+    }
+
+    let own_state = |row: usize| state_of_row::<M>(row).map(|_| vars[row].value_reference);
+    let outputs = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality == Causality::Output)
+        .map(|(row, v)| Unknown { value_reference: v.value_reference, dependencies: deps_text::<M>(v.output_deps, own_state(row)) })
+        .collect();
+    let derivative_unknowns =
+        || M::STATES.iter().map(|s| Unknown { value_reference: s.derivative_vr, dependencies: None });
+    let initial_unknowns = vars
+        .iter()
+        .filter(|v| v.is_initial_unknown())
+        .map(|v| Unknown { value_reference: v.value_reference, dependencies: deps_text::<M>(v.initial_deps, None) })
+        .chain(derivative_unknowns())
+        .collect();
+
+    let root = Root {
+        fmi_version: "3.0",
+        model_name: info.model_name,
+        instantiation_token: guid::<M>(),
+        description: info.description,
+        author: info.author,
+        version: info.version,
+        generation_tool: generation_tool.to_string(),
+        naming: "flat",
+        model_exchange: (!M::STATES.is_empty()).then_some(ModelExchange {
+            model_identifier: info.model_identifier,
+            once_per_process: false,
+            get_set_state: caps.can_get_and_set_fmu_state,
+            serialize_state: caps.can_serialize_fmu_state,
+            needs_completed_step: false,
+        }),
+        co_simulation: CoSimulation {
+            model_identifier: info.model_identifier,
+            once_per_process: false,
+            get_set_state: caps.can_get_and_set_fmu_state,
+            serialize_state: caps.can_serialize_fmu_state,
+            variable_step: true,
+            has_event_mode: false,
+        },
+        unit_definitions: unit_definitions::<M>(),
+        log_categories: log_categories(),
+        default_experiment: default_experiment::<M>(),
+        model_variables: ModelVariables { variables },
+        model_structure: ModelStructure { outputs, derivatives: derivative_unknowns().collect(), initial_unknowns },
+    };
+    crate::xml_document(&root).map_err(TableError)
+}
