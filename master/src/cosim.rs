@@ -67,7 +67,7 @@ pub fn initialize(sys: &mut System) -> Result<BTreeMap<String, f64>> {
         let reals: Vec<_> = f
             .vars
             .iter()
-            .filter(|v| v.ty == VarType::Real && v.causality == fmi::fmi2::schema::Causality::Parameter)
+            .filter(|v| v.ty == VarType::Real && v.causality == crate::fmu::Causality::Parameter)
             .map(|v| (v.name.clone(), v.vr))
             .collect();
         let vrs: Vec<u32> = reals.iter().map(|r| r.1).collect();

@@ -2,9 +2,8 @@
 //! `fmpy simulate`. Input rows hold from their time on; at a repeated time
 //! the later row applies (fmpy's convention at a discontinuity).
 
-use crate::fmu::{Fmu, Value, VarType};
+use crate::fmu::{Causality, Fmu, Value, VarType};
 use anyhow::{anyhow, bail, Context, Result};
-use fmi::fmi2::schema::Causality;
 use std::io::Write;
 use std::path::PathBuf;
 

@@ -4,9 +4,8 @@
 //! optional stop condition. Errors name the file, the line and the
 //! instance or variable at fault.
 
-use crate::fmu::{Fmu, Value, VarInfo, VarType};
+use crate::fmu::{Causality, Fmu, Interface, LoadOptions, Solver, Value, VarInfo, VarType};
 use anyhow::{anyhow, Context, Result};
-use fmi::fmi2::schema::Causality;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -39,6 +38,13 @@ struct ExperimentToml {
 #[serde(deny_unknown_fields)]
 struct InstanceToml {
     fmu: Spanned<String>,
+    /// "co-simulation" (default) or "model-exchange": the master then
+    /// integrates the FMU's states itself
+    #[serde(default)]
+    interface: Interface,
+    /// the master's integrator for Model Exchange: "rk4" (default)
+    #[serde(default)]
+    solver: Solver,
     #[serde(default)]
     parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
 }
@@ -131,7 +137,8 @@ impl System {
         let mut names = Vec::new();
         for (name, inst) in &doc.instances {
             let file = base.join(inst.fmu.get_ref());
-            let fmu = Fmu::load(&file, name.get_ref())
+            let opts = LoadOptions { interface: inst.interface, solver: inst.solver };
+            let fmu = Fmu::load_with(&file, name.get_ref(), opts)
                 .map_err(|e| anyhow!("{}: instance `{}`: {e:#}", src.at(inst.fmu.span()), name.get_ref()))?;
             fmus.push(fmu);
             names.push(name.get_ref().clone());

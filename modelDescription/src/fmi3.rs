@@ -7,6 +7,11 @@
 //! elements (`Float64`, `Int32`, `Boolean`, `String` with a `Start`
 //! child), the independent variable `time` (value reference 0), and
 //! `ModelStructure` naming variables by value reference.
+//!
+//! Units and nominal values reach the variables through `TypeDefinitions`
+//! (`declaredType`), which FMI 3.0 allows for every Float64 attribute: the
+//! `fmi-schema` 0.8 reader of rust-fmi refuses `unit` and `nominal` written
+//! on a `Float64` variable itself, and a type per quantity reads well.
 
 use crate::fmi2::Capabilities;
 use crate::shared::{default_experiment, log_categories, real_text, unit_definitions};
@@ -40,6 +45,8 @@ struct Root {
     co_simulation: CoSimulation,
     #[serde(rename = "UnitDefinitions")]
     unit_definitions: UnitDefinitions,
+    #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
+    type_definitions: Option<TypeDefinitions>,
     #[serde(rename = "LogCategories")]
     log_categories: LogCategories,
     #[serde(rename = "DefaultExperiment")]
@@ -81,6 +88,49 @@ struct CoSimulation {
 }
 
 #[derive(Serialize)]
+struct TypeDefinitions {
+    #[serde(rename = "Float64Type")]
+    types: Vec<Float64Type>,
+}
+
+#[derive(Serialize, Clone, PartialEq)]
+struct Float64Type {
+    #[serde(rename = "@name")]
+    name: String,
+    #[serde(rename = "@quantity")]
+    quantity: &'static str,
+    #[serde(rename = "@unit")]
+    unit: &'static str,
+    #[serde(rename = "@nominal", skip_serializing_if = "Option::is_none")]
+    nominal: Option<String>,
+}
+
+/// The Float64 types: one per quantity, plus one per (quantity, nominal)
+/// of the continuous states (`LengthState` for positions with nominal 10).
+struct Types(Vec<Float64Type>);
+
+impl Types {
+    /// The name of the type for `unit` (and a state's `nominal`), made on
+    /// first use.
+    fn declared(&mut self, unit: Option<&'static str>, nominal: Option<f64>) -> Option<String> {
+        let unit = unit?;
+        let quantity = crate::units::quantity(unit).expect("checked by check_table");
+        let nominal = nominal.map(real_text);
+        if let Some(t) = self.0.iter().find(|t| t.unit == unit && t.nominal == nominal) {
+            return Some(t.name.clone());
+        }
+        let base = if nominal.is_some() { format!("{quantity}State") } else { quantity.to_string() };
+        let free = |n: &String| !self.0.iter().any(|t| &t.name == n);
+        let name = std::iter::once(base.clone())
+            .chain((2..).map(|k| format!("{base}{k}")))
+            .find(free)
+            .expect("an unbounded sequence has a free name");
+        self.0.push(Float64Type { name: name.clone(), quantity, unit, nominal });
+        Some(name)
+    }
+}
+
+#[derive(Serialize)]
 struct ModelVariables {
     #[serde(rename = "$value")]
     variables: Vec<Var>,
@@ -109,10 +159,9 @@ struct Scalar {
     variability: &'static str,
     #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
     initial: Option<&'static str>,
-    #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-    unit: Option<&'static str>,
-    #[serde(rename = "@nominal", skip_serializing_if = "Option::is_none")]
-    nominal: Option<String>,
+    /// Unit, quantity and nominal, through `TypeDefinitions`.
+    #[serde(rename = "@declaredType", skip_serializing_if = "Option::is_none")]
+    declared_type: Option<String>,
     /// For a state derivative: the value reference of its state.
     #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
     derivative: Option<u32>,
@@ -164,8 +213,9 @@ fn deps_text<M: Interface>(deps: Deps, own_state: Option<u32>) -> Option<String>
     }
 }
 
-fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M) -> Var {
+fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M, types: &mut Types) -> Var {
     let with_start = v.has_start();
+    let nominal = state_of_row::<M>(row).map(|i| M::STATES[i].nominal);
     let mut s = Scalar {
         name: v.name.to_string(),
         value_reference: v.value_reference,
@@ -173,8 +223,7 @@ fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M) -> Var {
         causality: v.causality.as_str(),
         variability: v.variability.as_str(),
         initial: v.initial.map(|i| i.as_str()),
-        unit: v.unit(),
-        nominal: state_of_row::<M>(row).map(|i| real_text(M::STATES[i].nominal)),
+        declared_type: types.declared(v.unit(), nominal),
         derivative: None,
         start: None,
         start_element: None,
@@ -213,14 +262,14 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
         causality: "independent",
         variability: "continuous",
         initial: None,
-        unit: None,
-        nominal: None,
+        declared_type: None,
         derivative: None,
         start: None,
         start_element: None,
     };
+    let mut types = Types(Vec::new());
     let mut variables = vec![Var::Float64(time)];
-    variables.extend(vars.iter().enumerate().map(|(row, v)| scalar(row, v, &start)));
+    variables.extend(vars.iter().enumerate().map(|(row, v)| scalar(row, v, &start, &mut types)));
     for s in M::STATES {
         let (_, state) = s.state_variable::<M>().expect("checked by check_table");
         variables.push(Var::Float64(Scalar {
@@ -230,8 +279,7 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
             causality: "local",
             variability: "continuous",
             initial: None,
-            unit: s.derivative_unit::<M>(),
-            nominal: None,
+            declared_type: types.declared(s.derivative_unit::<M>(), None),
             derivative: Some(state.value_reference),
             start: None,
             start_element: None,
@@ -279,6 +327,7 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
             has_event_mode: false,
         },
         unit_definitions: unit_definitions::<M>(),
+        type_definitions: (!types.0.is_empty()).then_some(TypeDefinitions { types: types.0 }),
         log_categories: log_categories(),
         default_experiment: default_experiment::<M>(),
         model_variables: ModelVariables { variables },

@@ -69,8 +69,8 @@ pub fn check_table<M: Interface>() -> Result<(), TableError> {
             return err(v, "inputs and parameters need a setter, other variables must not have one");
         }
         if let Some(u) = v.unit() {
-            if units::base_unit(u).is_none() {
-                return err(v, &format!("unit `{u}` is not in units::UNITS"));
+            if units::base_unit(u).is_none() || units::quantity(u).is_none() {
+                return err(v, &format!("unit `{u}` is not in units::UNITS and units::QUANTITIES"));
             }
         }
         if let Access::Real { get, .. } = v.access {

@@ -37,6 +37,29 @@ pub const UNITS: &[(&str, BaseUnit)] = &[
     ("kg.m2/s", b(1, 2, -1, 0)),
 ];
 
+/// The physical quantity of each unit, for FMI 3.0 type names.
+pub const QUANTITIES: &[(&str, &str)] = &[
+    ("s", "Time"),
+    ("1/s", "Frequency"),
+    ("m", "Length"),
+    ("m/s", "Velocity"),
+    ("m/s2", "Acceleration"),
+    ("rad", "Angle"),
+    ("rad/s", "AngularVelocity"),
+    ("rad/s2", "AngularAcceleration"),
+    ("kg", "Mass"),
+    ("kg.m2", "MomentOfInertia"),
+    ("N", "Force"),
+    ("N.m", "Moment"),
+    ("kg/s", "LinearDamping"),
+    ("kg/m", "QuadraticDamping"),
+    ("kg.m2/s", "AngularLinearDamping"),
+];
+
+pub fn quantity(unit: &str) -> Option<&'static str> {
+    QUANTITIES.iter().find(|(u, _)| *u == unit).map(|(_, q)| *q)
+}
+
 pub fn base_unit(name: &str) -> Option<BaseUnit> {
     UNITS.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
 }

@@ -1,0 +1,375 @@
+//! One loaded FMU instance through the `fmi` crate: FMI 2.0 or 3.0,
+//! Co-Simulation, or Model Exchange integrated by the master; variables by
+//! name, output dependencies, typed get/set. Everything above this module
+//! is the same for every kind of FMU.
+
+mod backend;
+mod solver;
+mod structure;
+
+pub use solver::Solver;
+
+use anyhow::{anyhow, bail, Context, Result};
+use backend::{Backend, Failed, Integrated};
+use fmi::fmi2::import::Fmi2Import;
+use fmi::fmi3::import::Fmi3Import;
+use fmi::fmi3::Fmi3Model;
+use fmi::traits::FmiImport;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VarType {
+    /// FMI 2.0 Real, FMI 3.0 Float64
+    Real,
+    /// FMI 2.0 Integer, FMI 3.0 Int32
+    Integer,
+    Boolean,
+    String,
+}
+
+/// Causality, the same words in FMI 2.0 and 3.0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    StructuralParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+#[derive(Debug, Clone)]
+pub struct VarInfo {
+    pub name: String,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    /// For outputs: the inputs (by name) it depends on directly; `None`
+    /// where the model description says "all".
+    pub output_deps: Option<Vec<String>>,
+}
+
+/// A value of any type, as read from a system file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// Which of an FMU's interfaces to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interface {
+    #[default]
+    CoSimulation,
+    /// The master integrates the FMU's states itself.
+    ModelExchange,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+pub struct LoadOptions {
+    pub interface: Interface,
+    pub solver: Solver,
+}
+
+/// Keeps the unpacked archive (and so the loaded library) alive; held,
+/// never read.
+#[allow(dead_code)]
+enum Import {
+    Fmi2(Fmi2Import),
+    Fmi3(Fmi3Import),
+}
+
+pub struct Fmu {
+    pub name: String,
+    pub path: PathBuf,
+    pub model_name: String,
+    /// 2 or 3
+    pub fmi_version: u8,
+    pub interface: Interface,
+    pub vars: Vec<VarInfo>,
+    by_name: HashMap<String, usize>,
+    // field order: the instance is dropped before the import's directory
+    backend: Backend,
+    _import: Import,
+}
+
+fn causality2(c: &fmi::fmi2::schema::Causality) -> Causality {
+    use fmi::fmi2::schema::Causality as C;
+    match c {
+        C::Parameter => Causality::Parameter,
+        C::CalculatedParameter => Causality::CalculatedParameter,
+        C::Input => Causality::Input,
+        C::Output => Causality::Output,
+        C::Local => Causality::Local,
+        C::Independent => Causality::Independent,
+        #[allow(unreachable_patterns)]
+        _ => Causality::Local,
+    }
+}
+
+fn causality3(c: fmi::fmi3::schema::Causality) -> Causality {
+    use fmi::fmi3::schema::Causality as C;
+    match c {
+        C::Parameter => Causality::Parameter,
+        C::CalculatedParameter => Causality::CalculatedParameter,
+        C::StructuralParameter => Causality::StructuralParameter,
+        C::Input => Causality::Input,
+        C::Output => Causality::Output,
+        C::Local | C::Dependent => Causality::Local,
+        C::Independent => Causality::Independent,
+    }
+}
+
+/// The model description text and its output dependencies.
+fn structure(archive: &Path, path: &Path) -> Result<structure::Structure> {
+    let xml = std::fs::read_to_string(archive.join("modelDescription.xml"))
+        .with_context(|| format!("{}: reading modelDescription.xml", path.display()))?;
+    structure::read(&xml).with_context(|| format!("{}: ModelStructure", path.display()))
+}
+
+fn check_binary<I: FmiImport>(import: &I, identifier: &str, path: &Path) -> Result<()> {
+    let binary = import.shared_lib_path(identifier).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    if !import.archive_path().join(&binary).exists() {
+        bail!("{}: no binary for this platform: the archive has no {}", path.display(), binary.display());
+    }
+    Ok(())
+}
+
+fn interface_word(i: Interface) -> &'static str {
+    match i {
+        Interface::CoSimulation => "Co-Simulation",
+        Interface::ModelExchange => "Model Exchange",
+    }
+}
+
+impl Fmu {
+    /// Unzip, read the model description, load the binary, instantiate for
+    /// Co-Simulation.
+    pub fn load(path: &Path, instance_name: &str) -> Result<Fmu> {
+        Self::load_with(path, instance_name, LoadOptions::default())
+    }
+
+    /// As [`Fmu::load`], choosing the interface (and the master's solver
+    /// for Model Exchange). The FMI version is read from the archive.
+    pub fn load_with(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
+        if !path.exists() {
+            bail!("{}: no such FMU file", path.display());
+        }
+        let peek = fmi::import::peek_descr_path(path)
+            .map_err(|e| anyhow!("{}: cannot read the model description: {e}", path.display()))?;
+        let fmu = if peek.fmi_version.starts_with("3.") {
+            Self::load3(path, instance_name, opts)?
+        } else if peek.fmi_version.starts_with("2.") {
+            Self::load2(path, instance_name, opts)?
+        } else {
+            bail!("{}: fmiVersion {} is not supported (2.0 and 3.0 are)", path.display(), peek.fmi_version);
+        };
+        Ok(fmu)
+    }
+
+    fn load2(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
+        let import: Fmi2Import = fmi::import::from_path(path)
+            .map_err(|e| anyhow!("{}: cannot load as an FMI 2.0 FMU: {e}", path.display()))?;
+        let md = import.model_description();
+        let identifier = match opts.interface {
+            Interface::CoSimulation => md.co_simulation.as_ref().map(|i| i.model_identifier.clone()),
+            Interface::ModelExchange => md.model_exchange.as_ref().map(|i| i.model_identifier.clone()),
+        };
+        let Some(identifier) = identifier else {
+            bail!("{}: the FMU has no {} interface", path.display(), interface_word(opts.interface));
+        };
+        check_binary(&import, &identifier, path)?;
+        let st = structure(import.archive_path(), path)?;
+        let vars = md
+            .model_variables
+            .variables
+            .iter()
+            .map(|v| {
+                use fmi::fmi2::schema::ScalarVariableElement as E;
+                let ty = match v.elem {
+                    E::Real(_) => VarType::Real,
+                    E::Integer(_) | E::Enumeration => VarType::Integer,
+                    E::Boolean(_) => VarType::Boolean,
+                    E::String => VarType::String,
+                };
+                let output_deps = st.output_deps.get(&v.name).cloned().flatten();
+                VarInfo { name: v.name.clone(), vr: v.value_reference, ty, causality: causality2(&v.causality), output_deps }
+            })
+            .collect();
+        let model_name = md.model_name.clone();
+        // debug logging only when asked for: errors reach the logger anyway,
+        // and formatting every call's trace is costly on the hot path
+        let verbose = crate::capture::verbose();
+        let instantiate_failed = |e: fmi::Error| anyhow!("{}: fmi2Instantiate of `{instance_name}` failed: {e}", path.display());
+        let backend = match opts.interface {
+            Interface::CoSimulation => Backend::Cs2(import.instantiate_cs(instance_name, false, verbose).map_err(instantiate_failed)?),
+            Interface::ModelExchange => Backend::Me2(Integrated::new(
+                import.instantiate_me(instance_name, false, verbose).map_err(instantiate_failed)?,
+                opts.solver,
+                st.continuous_states,
+            )),
+        };
+        Ok(Self::assemble(instance_name, path, model_name, 2, opts.interface, vars, backend, Import::Fmi2(import)))
+    }
+
+    fn load3(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
+        let import: Fmi3Import = fmi::import::from_path(path)
+            .map_err(|e| anyhow!("{}: cannot load as an FMI 3.0 FMU: {e}", path.display()))?;
+        let md = import.model_description();
+        let identifier = match opts.interface {
+            Interface::CoSimulation => md.co_simulation.as_ref().map(|i| i.model_identifier.clone()),
+            Interface::ModelExchange => md.model_exchange.as_ref().map(|i| i.model_identifier.clone()),
+        };
+        let Some(identifier) = identifier else {
+            bail!("{}: the FMU has no {} interface", path.display(), interface_word(opts.interface));
+        };
+        check_binary(&import, &identifier, path)?;
+        let st = structure(import.archive_path(), path)?;
+        let mut vars = Vec::new();
+        for (v, a) in md.model_variables.variables.iter().zip(md.model_variables.iter_abstract()) {
+            use fmi::fmi3::schema::Variable as V;
+            // the master moves the four types our FMUs and most others use
+            let ty = match v {
+                V::Float64(_) => VarType::Real,
+                V::Int32(_) => VarType::Integer,
+                V::Boolean(_) => VarType::Boolean,
+                V::String(_) => VarType::String,
+                _ => continue,
+            };
+            let name = a.name().to_string();
+            let output_deps = st.output_deps.get(&name).cloned().flatten();
+            vars.push(VarInfo { name, vr: a.value_reference(), ty, causality: causality3(a.causality()), output_deps });
+        }
+        let model_name = md.model_name.clone();
+        let verbose = crate::capture::verbose();
+        let instantiate_failed =
+            |e: fmi::Error| anyhow!("{}: fmi3Instantiate of `{instance_name}` failed: {e}", path.display());
+        let backend = match opts.interface {
+            Interface::CoSimulation => Backend::Cs3(
+                import.instantiate_cs(instance_name, false, verbose, false, false, &[]).map_err(instantiate_failed)?,
+                Vec::new(),
+            ),
+            Interface::ModelExchange => Backend::Me3(
+                Integrated::new(
+                    import.instantiate_me(instance_name, false, verbose).map_err(instantiate_failed)?,
+                    opts.solver,
+                    st.continuous_states,
+                ),
+                Vec::new(),
+            ),
+        };
+        Ok(Self::assemble(instance_name, path, model_name, 3, opts.interface, vars, backend, Import::Fmi3(import)))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn assemble(
+        name: &str,
+        path: &Path,
+        model_name: String,
+        fmi_version: u8,
+        interface: Interface,
+        vars: Vec<VarInfo>,
+        backend: Backend,
+        import: Import,
+    ) -> Fmu {
+        let by_name = vars.iter().enumerate().map(|(i, v)| (v.name.clone(), i)).collect();
+        Fmu {
+            name: name.to_string(),
+            path: path.to_path_buf(),
+            model_name,
+            fmi_version,
+            interface,
+            vars,
+            by_name,
+            backend,
+            _import: import,
+        }
+    }
+
+    pub fn var(&self, name: &str) -> Option<&VarInfo> {
+        self.by_name.get(name).map(|&i| &self.vars[i])
+    }
+
+    pub fn outputs(&self) -> impl Iterator<Item = &VarInfo> {
+        self.vars.iter().filter(|v| v.causality == Causality::Output)
+    }
+
+    /// Turn a failed call into a message with the FMU's own logged reason.
+    #[cold]
+    fn fail(&self, what: &str, f: Failed) -> anyhow::Error {
+        let Failed(call, detail) = f;
+        let reason = crate::capture::take_error(&self.name).unwrap_or(detail);
+        anyhow!("{} ({}): {call} {what}failed: {reason}", self.name, self.path.display())
+    }
+
+    pub fn set_value(&mut self, var: &VarInfo, value: &Value) -> Result<()> {
+        let vr = [var.vr];
+        let r = match (var.ty, value) {
+            (VarType::Real, Value::Real(x)) => self.backend.set_real(&vr, &[*x]),
+            (VarType::Real, Value::Integer(x)) => self.backend.set_real(&vr, &[*x as f64]),
+            (VarType::Integer, Value::Integer(x)) => self.backend.set_integer(&vr, &[*x]),
+            (VarType::Boolean, Value::Boolean(b)) => self.backend.set_boolean(&vr, &[*b as i32]),
+            (VarType::String, Value::String(s)) => {
+                let c = std::ffi::CString::new(s.as_str()).map_err(|_| anyhow!("string has a NUL byte"))?;
+                self.backend.set_string(&vr, &[c])
+            }
+            (ty, v) => bail!("{}.{} is {ty:?}, but the value {v:?} is not", self.name, var.name),
+        };
+        r.map_err(|e| self.fail(&format!("(setting {} = {value:?}) ", var.name), e))
+    }
+
+    pub fn setup(&mut self, start: f64, stop: f64) -> Result<()> {
+        self.backend.setup(start, stop).map_err(|e| self.fail("", e))
+    }
+
+    pub fn exit_initialization(&mut self) -> Result<()> {
+        self.backend.exit_initialization().map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
+        self.backend.get_real(vrs, out).map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
+        self.backend.set_real(vrs, values).map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+        self.backend.get_integer(vrs, out).map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        self.backend.set_integer(vrs, values).map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
+        self.backend.get_boolean(vrs, out).map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
+        self.backend.set_boolean(vrs, values).map_err(|e| self.fail("", e))
+    }
+
+    #[inline]
+    pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
+        match self.backend.do_step(t, h) {
+            Ok(()) => Ok(()),
+            Err(e) => Err(self.fail(&format!("at t = {t} s "), e)),
+        }
+    }
+
+    pub fn terminate(&mut self) {
+        self.backend.terminate()
+    }
+}

@@ -1,0 +1,113 @@
+//! What the master needs from `ModelStructure`, read directly with
+//! quick-xml for FMI 2.0 and FMI 3.0 alike: each output's direct
+//! dependencies and the number of continuous states.
+//!
+//! Read by hand because the `fmi-schema` types make an absent
+//! `dependencies` attribute ("depends on all") and an empty one ("depends
+//! on none") the same empty list, and the master's ordering needs the
+//! difference.
+
+use anyhow::{anyhow, Context, Result};
+use quick_xml::events::{BytesStart, Event};
+use std::collections::HashMap;
+
+pub struct Structure {
+    /// Output name → `Some(names it depends on)`, or `None` for "all".
+    pub output_deps: HashMap<String, Option<Vec<String>>>,
+    /// `Derivatives/Unknown` (FMI 2.0) or `ContinuousStateDerivative` (3.0).
+    pub continuous_states: usize,
+}
+
+fn attrs(e: &BytesStart) -> Result<HashMap<String, String>> {
+    let mut out = HashMap::new();
+    for a in e.attributes() {
+        let a = a.context("attribute")?;
+        let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
+        out.insert(key, a.unescape_value().context("attribute value")?.into_owned());
+    }
+    Ok(out)
+}
+
+fn numbers(text: &str, what: &str) -> Result<Vec<u32>> {
+    text.split_whitespace().map(|d| d.parse::<u32>().with_context(|| format!("{what} `{d}`"))).collect()
+}
+
+/// Parse a model description of either version.
+pub fn read(xml: &str) -> Result<Structure> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut fmi3 = false;
+    let mut depth_in_variables: Option<usize> = None;
+    let mut depth = 0usize;
+    let mut section = String::new();
+    // FMI 2.0 names variables by 1-based index, FMI 3.0 by value reference
+    let mut by_index: Vec<String> = Vec::new();
+    let mut by_vr: HashMap<u32, String> = HashMap::new();
+    let mut outputs: Vec<(u32, Option<Vec<u32>>)> = Vec::new();
+    let mut continuous_states = 0;
+    loop {
+        let (e, empty) = match reader.read_event().context("reading modelDescription.xml")? {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(e) => {
+                depth -= 1;
+                if depth_in_variables == Some(depth) {
+                    depth_in_variables = None;
+                }
+                if e.name().as_ref() == section.as_bytes() {
+                    section.clear();
+                }
+                continue;
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
+        match name.as_str() {
+            "fmiModelDescription" => {
+                fmi3 = attrs(&e)?.get("fmiVersion").is_some_and(|v| v.starts_with('3'));
+            }
+            "ModelVariables" if !empty => depth_in_variables = Some(depth),
+            "Outputs" | "Derivatives" | "InitialUnknowns" if !empty => section = name.clone(),
+            _ => {}
+        }
+        // a variable is a direct child of ModelVariables
+        if depth_in_variables.is_some_and(|d| d + 1 == depth) {
+            let a = attrs(&e)?;
+            let vname = a.get("name").cloned().ok_or_else(|| anyhow!("a variable without a name"))?;
+            if let Some(vr) = a.get("valueReference") {
+                by_vr.insert(vr.trim().parse().context("valueReference")?, vname.clone());
+            }
+            by_index.push(vname);
+        }
+        let unknown = |a: &HashMap<String, String>, key: &str| -> Result<(u32, Option<Vec<u32>>)> {
+            let id = a.get(key).ok_or_else(|| anyhow!("ModelStructure element without {key}"))?;
+            let id = id.trim().parse::<u32>().with_context(|| format!("{key} `{id}`"))?;
+            let deps = a.get("dependencies").map(|d| numbers(d, "dependency")).transpose()?;
+            Ok((id, deps))
+        };
+        match (fmi3, section.as_str(), name.as_str()) {
+            (false, "Outputs", "Unknown") => outputs.push(unknown(&attrs(&e)?, "index")?),
+            (false, "Derivatives", "Unknown") => continuous_states += 1,
+            (true, _, "Output") => outputs.push(unknown(&attrs(&e)?, "valueReference")?),
+            (true, _, "ContinuousStateDerivative") => continuous_states += 1,
+            _ => {}
+        }
+        if !empty {
+            depth += 1;
+        }
+    }
+    let name_of = |id: u32| -> Option<String> {
+        if fmi3 {
+            by_vr.get(&id).cloned()
+        } else {
+            by_index.get((id as usize).checked_sub(1)?).cloned()
+        }
+    };
+    let mut output_deps = HashMap::new();
+    for (id, deps) in outputs {
+        let out = name_of(id).ok_or_else(|| anyhow!("ModelStructure names unknown variable {id}"))?;
+        let deps = deps.map(|list| list.into_iter().filter_map(name_of).collect());
+        output_deps.insert(out, deps);
+    }
+    Ok(Structure { output_deps, continuous_states })
+}
