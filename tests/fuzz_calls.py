@@ -36,6 +36,7 @@ class Fuzzer:
         ident = self.md.coSimulation.modelIdentifier
         self.lib = C.CDLL(f"{self.dir}/binaries/linux64/{ident}.so")
         self.guid = self.md.guid.encode()
+        self.model_exchange = self.md.modelExchange is not None
         self.vrs = collections.defaultdict(list)
         for v in self.md.modelVariables:
             self.vrs[v.type].append(v.valueReference)
@@ -148,6 +149,13 @@ class Fuzzer:
                     self.problems.append("fmi2Instantiate refused a valid call")
                 else:
                     self.instances.append(c)
+            elif good and kind == 0 and self.model_exchange:
+                # the plant's Model Exchange interface: accepted; its calling
+                # sequence is exercised by tests/test_fmi3_and_me.py
+                if not c:
+                    self.problems.append("fmi2Instantiate refused Model Exchange, which the FMU declares")
+                else:
+                    L.fmi2FreeInstance(C.c_void_p(c))
             elif c:
                 self.problems.append("fmi2Instantiate accepted a wrong GUID or type")
                 L.fmi2FreeInstance(C.c_void_p(c))

@@ -1,5 +1,6 @@
 """fmi-sim (the rust-fmi project's simulator, from crates.io) runs each FMU
-alone with an input CSV and agrees with fmpy on the same inputs."""
+alone (FMI 2.0 and FMI 3.0 archives) with an input CSV and agrees with fmpy
+on the same inputs; it also integrates the plant as Model Exchange."""
 
 import csv
 import shutil
@@ -8,6 +9,8 @@ import subprocess
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
+
+from conftest import DIST, require
 
 # Continuous piecewise-linear tables (no repeated times): at a repeated time
 # fmi-sim 0.7 applies the value before the change for one more step, fmpy the
@@ -28,22 +31,29 @@ def fmi_sim():
     return exe
 
 
-@pytest.mark.parametrize("name", list(INPUTS))
-def test_fmi_sim_agrees_with_fmpy(name, tmp_path, plant_fmu, autopilot_fmu):
-    fmu = {"GannetPlant": plant_fmu, "MracAutopilot": autopilot_fmu}[name]
-    table = tmp_path / "in.csv"
-    table.write_text(INPUTS[name])
-    out = tmp_path / "out.csv"
-    r = subprocess.run([fmi_sim(), "--model", str(fmu), "-i", str(table), "-o", str(out),
-                        "co-simulation", "--step", "0.01", "-f", "50", "-n", "0"], capture_output=True, text=True)
-    assert r.returncode == 0, r.stderr[-2000:]
+def table(name):
+    rows = list(csv.reader(INPUTS[name].splitlines()))
+    return np.array([tuple(float(x) for x in row) for row in rows[1:]], dtype=[(h, float) for h in rows[0]])
+
+
+def read_sim(out):
     # fmi-sim writes Booleans as true/false
     lines = out.read_text().replace("true", "1").replace("false", "0").splitlines()
-    sim = np.genfromtxt(lines, delimiter=",", names=True)
-    rows = list(csv.reader(INPUTS[name].splitlines()))
-    inp = np.array([tuple(float(x) for x in row) for row in rows[1:]],
-                   dtype=[(h, float) for h in rows[0]])
-    ref = simulate_fmu(str(fmu), stop_time=50.0, output_interval=0.01, input=inp)
+    return np.genfromtxt(lines, delimiter=",", names=True)
+
+
+@pytest.mark.parametrize("name", list(INPUTS))
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+def test_fmi_sim_agrees_with_fmpy(name, suffix, tmp_path, plant_fmu):
+    fmu = require(DIST / f"{name}{suffix}.fmu")
+    table_file = tmp_path / "in.csv"
+    table_file.write_text(INPUTS[name])
+    out = tmp_path / "out.csv"
+    r = subprocess.run([fmi_sim(), "--model", str(fmu), "-i", str(table_file), "-o", str(out),
+                        "co-simulation", "--step", "0.01", "-f", "50", "-n", "0"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+    sim = read_sim(out)
+    ref = simulate_fmu(str(fmu), stop_time=50.0, output_interval=0.01, input=table(name))
     assert len(sim) == len(ref) == 5001
     compared = [n for n in sim.dtype.names if n != "time" and n in ref.dtype.names]
     assert len(compared) >= 12
@@ -51,3 +61,21 @@ def test_fmi_sim_agrees_with_fmpy(name, tmp_path, plant_fmu, autopilot_fmu):
         diff = np.max(np.abs(sim[n] - ref[n]))
         assert diff <= 1e-9, f"{name}.{n}: fmi-sim and fmpy differ by {diff}"
     assert np.ptp(sim[compared[0]]) > 0.1, "the run moves"
+
+
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+def test_fmi_sim_integrates_the_plant_as_model_exchange(suffix, tmp_path):
+    """fmi-sim 0.7 has forward Euler only: at 1 ms its trajectory stays
+    within Euler's error of fmpy's Co-Simulation run (RK4 inside the FMU)."""
+    fmu = require(DIST / f"GannetPlant{suffix}.fmu")
+    (tmp_path / "in.csv").write_text(INPUTS["GannetPlant"])
+    out = tmp_path / "out.csv"
+    r = subprocess.run([fmi_sim(), "--model", str(fmu), "-i", str(tmp_path / "in.csv"), "-o", str(out),
+                        "model-exchange", "--step", "0.001", "-f", "50", "-n", "0"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+    sim = read_sim(out)
+    ref = simulate_fmu(str(fmu), stop_time=50.0, output_interval=0.01, input=table("GannetPlant"))
+    for n in ["x", "y", "z", "psi", "u", "w", "r"]:
+        diff = np.max(np.abs(np.interp(ref["time"], sim["time"], sim[n]) - ref[n]))
+        assert diff < 0.05 * max(1.0, np.ptp(ref[n])), f"{n}: Euler ME and RK4 CS differ by {diff}"
+    assert np.ptp(sim["x"]) > 1.0

@@ -65,7 +65,9 @@ LEGAL = {("parameter", "fixed", "exact"), ("parameter", "tunable", "exact"),
          ("input", "continuous", None), ("input", "discrete", None),
          ("output", "continuous", "calculated"), ("output", "discrete", "calculated"),
          ("output", "continuous", "exact"), ("output", "discrete", "exact"),
-         ("output", "continuous", "approx"), ("output", "discrete", "approx")}
+         ("output", "continuous", "approx"), ("output", "discrete", "approx"),
+         # the state derivatives der(x) of Model Exchange
+         ("local", "continuous", "calculated")}
 
 
 def test_pitfall_3_causality_variability_initial_combinations(fmu_dir):
@@ -85,7 +87,10 @@ def test_pitfall_4_model_structure_outputs_initial_unknowns_dependencies(fmu_dir
     listed = {int(u.get("index")) for u in root.find("ModelStructure/Outputs")}
     assert listed == outputs
     initial = {int(u.get("index")) for u in root.find("ModelStructure/InitialUnknowns")}
-    assert initial == {i for i in outputs if index[i].get("initial") in ("calculated", "approx")}
+    # FMI 2.0, 2.2.8: with <Derivatives>, the state derivatives are initial unknowns too
+    derivatives = root.find("ModelStructure/Derivatives")
+    derivatives = {int(u.get("index")) for u in derivatives} if derivatives is not None else set()
+    assert initial == {i for i in outputs if index[i].get("initial") in ("calculated", "approx")} | derivatives
     # the declared dependencies are the real ones: an input an output does not
     # declare leaves it unchanged
     s = Slave(fmu_dir).start()

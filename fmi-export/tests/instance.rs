@@ -292,3 +292,117 @@ fn debug_categories_gate_events_but_never_errors() {
     assert_eq!(status(&i, r), Status::Error);
     assert!(log.count("logStatusError") >= 1, "errors are logged with logging off");
 }
+
+// ---- Model Exchange, on the plant (a model with continuous states) ------
+
+mod model_exchange {
+    use super::Log;
+    use fmi_export::instance::{Instance, Phase};
+    use fmi_export::Kind;
+    use fmu_plant::fmu::GannetPlantFmu;
+
+    fn plant(me: bool) -> (Instance<GannetPlantFmu>, Log) {
+        let log = Log::default();
+        let inst = Instance::new("p", model_description::guid::<GannetPlantFmu>(), Box::new(log.clone()), false, None);
+        (if me { inst.model_exchange() } else { inst }, log)
+    }
+
+    fn in_continuous_time() -> (Instance<GannetPlantFmu>, Log) {
+        let (mut i, log) = plant(true);
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.set_real(&[142], &[7.0]).unwrap(); // z0
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.phase(), Phase::EventMode);
+        assert_eq!(i.update_discrete_states().unwrap(), Default::default());
+        i.enter_continuous_time_mode().unwrap();
+        (i, log)
+    }
+
+    #[test]
+    fn the_calling_sequence_of_model_exchange() {
+        let (mut i, _) = in_continuous_time();
+        assert_eq!(i.kind(), Kind::ModelExchange);
+        let mut x = [0.0; 12];
+        i.get_continuous_states(&mut x).unwrap();
+        assert_eq!(x[2], 7.0);
+        x[6] = 1.0; // u
+        i.set_continuous_states(&x).unwrap();
+        i.set_time(2.5).unwrap();
+        i.set_real(&[1], &[10.0]).unwrap(); // tau_X: an input, settable in continuous time
+        let mut dx = [0.0; 12];
+        i.get_derivatives(&mut dx).unwrap();
+        let mut expected = i.model().plant.clone();
+        expected.set_state_vector(&x);
+        let mut tau = fmu_plant::Vector6::zeros();
+        tau[0] = 10.0;
+        let want = expected.state_derivative(&tau, &fmu_plant::Vector3::zeros()).unwrap();
+        assert_eq!(dx, want, "the layer hands out the plant's own right-hand side");
+        // der(x) through get_real equals the vector
+        let mut d = [0.0];
+        i.get_real(&[200], &mut d).unwrap();
+        assert_eq!(d[0], dx[0]);
+        assert_eq!(i.completed_integrator_step().unwrap(), (false, false));
+        // parameters are not settable in continuous time; do_step is CS only
+        assert!(i.set_real(&[100], &[1.0]).unwrap_err().message.contains("cannot be set in phase ContinuousTimeMode"));
+        assert!(i.do_step(2.5, 0.01).is_err());
+        i.enter_event_mode().unwrap();
+        i.terminate().unwrap();
+    }
+
+    #[test]
+    fn wrong_lengths_and_non_finite_states_are_refused_and_change_nothing() {
+        let (mut i, _) = in_continuous_time();
+        let e = i.set_continuous_states(&[0.0; 5]).unwrap_err();
+        assert!(e.message.contains("has 5 elements, but the model has 12 continuous states"), "{}", e.message);
+        let mut x = [0.0; 12];
+        i.get_continuous_states(&mut x).unwrap();
+        let mut bad = x;
+        bad[3] = f64::INFINITY;
+        let e = i.set_continuous_states(&bad).unwrap_err();
+        assert!(e.message.contains("state `phi` = inf is not finite"), "{}", e.message);
+        let mut after = [0.0; 12];
+        i.get_continuous_states(&mut after).unwrap();
+        assert_eq!(after, x);
+        assert!(i.get_derivatives(&mut [0.0; 13]).is_err());
+        assert!(i.get_event_indicators(1).is_err());
+        assert!(i.get_event_indicators(0).is_ok());
+        assert_eq!(i.phase(), Phase::ContinuousTimeMode, "refusals do not fail the instance");
+    }
+
+    #[test]
+    fn a_pitch_singularity_in_the_derivatives_fails_the_instance() {
+        let (mut i, _) = in_continuous_time();
+        let mut x = [0.0; 12];
+        i.get_continuous_states(&mut x).unwrap();
+        x[4] = std::f64::consts::FRAC_PI_2;
+        i.set_continuous_states(&x).unwrap();
+        let e = i.get_derivatives(&mut [0.0; 12]).unwrap_err();
+        assert!(e.message.contains("singular"), "{}", e.message);
+        assert_eq!(i.phase(), Phase::Error);
+    }
+
+    #[test]
+    fn a_co_simulation_instance_refuses_model_exchange_calls() {
+        let (mut i, _) = plant(false);
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        i.exit_initialization_mode().unwrap();
+        assert_eq!(i.phase(), Phase::StepMode);
+        for e in [
+            i.enter_continuous_time_mode().unwrap_err(),
+            i.set_continuous_states(&[0.0; 12]).unwrap_err(),
+            i.get_nominals(&mut [0.0; 12]).unwrap_err(),
+        ] {
+            assert!(e.message.contains("Model Exchange"), "{}", e.message);
+        }
+    }
+
+    #[test]
+    fn nominals_come_from_the_states_table() {
+        let (i, _) = plant(true);
+        let mut n = [0.0; 12];
+        i.get_nominals(&mut n).unwrap();
+        assert_eq!(n, [10.0, 10.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 0.1, 0.1, 0.1]);
+    }
+}

@@ -33,3 +33,27 @@ fn xml_carries_start_values_exactly_and_none_on_calculated_outputs() {
     assert!(x.contains(r#"initial="calculated""#) && !x.contains("start="), "{x}");
     assert!(xml.contains(r#"canGetAndSetFMUstate="true""#) && xml.contains(r#"canSerializeFMUstate="true""#));
 }
+
+/// The Model Exchange hooks and `STATES` agree: state i is the variable
+/// STATES[i] names, for reading and for writing.
+#[test]
+fn continuous_states_follow_the_states_table() {
+    use fmi_export::FmuModel;
+    use model_description::Access;
+    let mut m = GannetPlantFmu::default();
+    let x: Vec<f64> = (0..12).map(|i| 0.1 * (i as f64 + 1.0)).collect();
+    m.set_continuous_states(&x);
+    let mut back = [0.0; 12];
+    m.continuous_states(&mut back);
+    assert_eq!(back.to_vec(), x);
+    assert_eq!(GannetPlantFmu::STATES.len(), 12);
+    for (i, s) in GannetPlantFmu::STATES.iter().enumerate() {
+        let v = GannetPlantFmu::VARIABLES.iter().find(|v| v.name == s.variable).unwrap();
+        let Access::Real { get, .. } = v.access else { panic!("{} is Real", v.name) };
+        assert_eq!(get(&m), x[i], "state {i} is `{}`", s.variable);
+    }
+    let mut dx = [0.0; 12];
+    m.derivatives(0.0, &mut dx).unwrap();
+    let psi_dot = (x[10] * x[3].sin() + x[11] * x[3].cos()) / x[4].cos();
+    assert!((dx[5] - psi_dot).abs() < 1e-12, "psi' = (q sin phi + r cos phi) / cos theta: {} vs {psi_dot}", dx[5]);
+}

@@ -1,7 +1,10 @@
 //! FMU log messages. The `fmi` crate hands the FMUs' logger callbacks to the
-//! `log` crate (target: the instance name); this logger keeps the latest
-//! error of each instance so that a failed call can be reported with the
-//! FMU's own reason, and prints warnings and errors to stderr.
+//! `log` crate; this logger keeps the latest error so that a failed call can
+//! be reported with the FMU's own reason, and prints warnings and errors to
+//! stderr. FMI 2.0 messages carry the instance name (the record's target);
+//! the crate's FMI 3.0 callback has no instance to name (its target is the
+//! category), so the latest error logged on the calling thread stands in:
+//! FMU calls are synchronous, on the thread that made them.
 
 use std::collections::HashMap;
 use std::sync::Mutex;
@@ -12,6 +15,10 @@ struct Capture {
 }
 
 static CAPTURE: std::sync::OnceLock<Capture> = std::sync::OnceLock::new();
+
+thread_local! {
+    static LATEST: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+}
 
 impl log::Log for Capture {
     fn enabled(&self, m: &log::Metadata) -> bool {
@@ -25,6 +32,7 @@ impl log::Log for Capture {
         let msg = record.args().to_string();
         if record.level() == log::Level::Error {
             self.last_error.lock().unwrap().insert(record.target().to_string(), msg.clone());
+            LATEST.with(|l| *l.borrow_mut() = Some(msg.clone()));
         }
         if record.level() <= log::Level::Warn || self.verbose {
             eprintln!("[{} {}] {msg}", record.level(), record.target());
@@ -45,6 +53,12 @@ pub fn install(verbose: bool) {
 /// The latest error message an instance logged, taken (cleared).
 pub fn take_error(instance: &str) -> Option<String> {
     CAPTURE.get()?.last_error.lock().unwrap().remove(instance)
+}
+
+/// The latest error logged on this thread, taken (cleared): the reason of
+/// a failed FMI 3.0 call.
+pub fn take_latest_error() -> Option<String> {
+    LATEST.with(|l| l.borrow_mut().take())
 }
 
 /// Was the logger installed with `--verbose` (FMU debug logging on)?

@@ -4,7 +4,7 @@
 //! optional stop condition. Errors name the file, the line and the
 //! instance or variable at fault.
 
-use crate::fmu::{Causality, Fmu, Interface, LoadOptions, Solver, Value, VarInfo, VarType};
+use crate::fmu::{Causality, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarInfo, VarType};
 use anyhow::{anyhow, Context, Result};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -42,9 +42,11 @@ struct InstanceToml {
     /// integrates the FMU's states itself
     #[serde(default)]
     interface: Interface,
-    /// the master's integrator for Model Exchange: "rk4" (default)
+    /// the master's integrator for Model Exchange: "rk4" (default) or
+    /// "dopri5" (adaptive, with `tolerance`, relative and absolute)
     #[serde(default)]
     solver: Solver,
+    tolerance: Option<Spanned<f64>>,
     #[serde(default)]
     parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
 }
@@ -137,7 +139,15 @@ impl System {
         let mut names = Vec::new();
         for (name, inst) in &doc.instances {
             let file = base.join(inst.fmu.get_ref());
-            let opts = LoadOptions { interface: inst.interface, solver: inst.solver };
+            let mut tolerance = Tolerance::default();
+            if let Some(tol) = &inst.tolerance {
+                let v = *tol.get_ref();
+                if !(v > 0.0 && v < 1.0) {
+                    return src.err(tol.span(), format!("tolerance = {v} must be in (0, 1)"));
+                }
+                tolerance = Tolerance { rtol: v, atol: v };
+            }
+            let opts = LoadOptions { interface: inst.interface, solver: inst.solver, tolerance };
             let fmu = Fmu::load_with(&file, name.get_ref(), opts)
                 .map_err(|e| anyhow!("{}: instance `{}`: {e:#}", src.at(inst.fmu.span()), name.get_ref()))?;
             fmus.push(fmu);

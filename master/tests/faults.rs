@@ -49,7 +49,7 @@ fn a_corrupt_archive_is_named() {
     let (sys, d) = system_with_plant("corrupt", &bad);
     let (code, err) = run(&sys, &d.join("out"));
     assert_ne!(code, 0);
-    assert!(err.contains("system.toml:9") && err.contains("Broken.fmu: cannot load as an FMI 2.0 FMU"), "{err}");
+    assert!(err.contains("system.toml:9") && err.contains("Broken.fmu: not an FMU archive"), "{err}");
 }
 
 #[test]

@@ -230,7 +230,7 @@ pub fn model_description_xml<M: Interface>(
             description: s.derivative_description(),
             causality: "local",
             variability: "continuous",
-            initial: None,
+            initial: Some("calculated"),
             typed: Typed::Real {
                 unit: s.derivative_unit::<M>(),
                 start: None,

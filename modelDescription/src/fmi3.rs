@@ -278,7 +278,7 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
             description: s.derivative_description(),
             causality: "local",
             variability: "continuous",
-            initial: None,
+            initial: Some("calculated"),
             declared_type: types.declared(s.derivative_unit::<M>(), None),
             derivative: Some(state.value_reference),
             start: None,

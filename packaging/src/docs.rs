@@ -42,6 +42,25 @@ pub fn page<M: Interface>() -> String {
             escape(v.description),
         ));
     }
+    for st in M::STATES {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{}</td><td>Real</td><td>local</td><td>{}</td><td></td><td>{} (Model Exchange; nominal of the state: {:?})</td></tr>\n",
+            escape(&st.derivative_name()),
+            st.derivative_vr,
+            escape(st.derivative_unit::<M>().unwrap_or("")),
+            escape(&st.derivative_description()),
+            st.nominal,
+        ));
+    }
+    rows.push_str(&format!(
+        "<tr><td><code>time</code></td><td>{}</td><td>Float64</td><td>independent</td><td>s</td><td></td><td>Simulation time (FMI 3.0 archive only)</td></tr>\n",
+        model_description::TIME_VALUE_REFERENCE
+    ));
+    let interfaces = if M::STATES.is_empty() {
+        "Co-Simulation".to_string()
+    } else {
+        format!("Co-Simulation and Model Exchange ({} continuous states, no event indicators)", M::STATES.len())
+    };
     format!(
         r#"<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>{name}</title>
@@ -55,7 +74,9 @@ code,pre{{background:#f4f4f4}}</style></head><body>
 <p>Generated from the variable table that the FMU's code serves; SI units, NED earth frame.</p>
 <table><tr><th>name</th><th>value reference</th><th>type</th><th>causality</th><th>unit</th><th>start</th><th>description</th></tr>
 {rows}</table>
-<p>GUID <code>{guid}</code>. FMI 2.0 Co-Simulation; FMU state get/set and serialization supported.</p>
+<p>GUID (FMI 3.0: instantiation token) <code>{guid}</code>. {interfaces}, in FMI 2.0
+(<code>{name}.fmu</code>) and FMI 3.0 (<code>{name}-fmi3.fmu</code>), one binary for both;
+FMU state get/set and serialization supported.</p>
 </body></html>
 "#,
         name = escape(info.model_name),
@@ -64,5 +85,6 @@ code,pre{{background:#f4f4f4}}</style></head><body>
         text = model_text(info.model_identifier),
         rows = rows,
         guid = model_description::guid::<M>(),
+        interfaces = interfaces,
     )
 }

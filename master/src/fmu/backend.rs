@@ -3,7 +3,7 @@
 //! [`Rk4`], at the communication step. An enum rather than a trait object,
 //! so that the hot get/set calls stay direct.
 
-use super::solver::{OdeSystem, Rk4, Solver};
+use super::solver::{dopri5_step, OdeSystem, Rk4, Solver, Tolerance};
 use anyhow::{anyhow, Result};
 use fmi::fmi2::instance::{CoSimulation as Cs2Api, Common as Common2, ModelExchange as Me2Api};
 use fmi::fmi3::{CoSimulation as Cs3Api, Common as Common3, GetSet, ModelExchange as Me3Api};
@@ -30,18 +30,33 @@ macro_rules! call {
 pub struct Integrated<I> {
     pub inst: I,
     solver: Solver,
+    tolerance: Tolerance,
     x: Vec<f64>,
     rk4: Rk4,
 }
 
 impl<I> Integrated<I> {
-    pub fn new(inst: I, solver: Solver, n: usize) -> Self {
-        Integrated { inst, solver, x: vec![0.0; n], rk4: Rk4::new(n) }
+    pub fn new(inst: I, solver: Solver, tolerance: Tolerance, n: usize) -> Self {
+        Integrated { inst, solver, tolerance, x: vec![0.0; n], rk4: Rk4::new(n) }
+    }
+}
+
+impl<I> Integrated<I>
+where
+    for<'a> Ode<'a, I>: OdeSystem,
+{
+    /// The master's integrator over [t, t + h].
+    fn integrate(&mut self, t: f64, h: f64) -> R {
+        let r = match self.solver {
+            Solver::Rk4 => self.rk4.step(&mut Ode(&mut self.inst), t, h, &mut self.x),
+            Solver::Dopri5 => dopri5_step(&mut Ode(&mut self.inst), t, h, &mut self.x, self.tolerance),
+        };
+        r.map_err(|e| Failed("integration", format!("{e:#}")))
     }
 }
 
 /// The ODE view of a Model Exchange instance, per FMI version.
-struct Ode<'a, I>(&'a mut I);
+pub struct Ode<'a, I>(&'a mut I);
 
 impl OdeSystem for Ode<'_, fmi::fmi2::instance::InstanceME> {
     fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
@@ -171,9 +186,7 @@ impl Backend {
                 call!("fmi3DoStep", j.do_step(t, h, true, &mut event, &mut terminate, &mut early, &mut last))
             }
             Backend::Me2(m) => {
-                match m.solver {
-                    Solver::Rk4 => m.rk4.step(&mut Ode(&mut m.inst), t, h, &mut m.x).map_err(|e| Failed("RK4 step", format!("{e:#}")))?,
-                }
+                m.integrate(t, h)?;
                 call!("fmi2SetTime", m.inst.set_time(t + h))?;
                 call!("fmi2SetContinuousStates", m.inst.set_continuous_states(&m.x))?;
                 let (mut event, mut terminate) = (false, false);
@@ -181,9 +194,7 @@ impl Backend {
                 no_events(event, terminate)
             }
             Backend::Me3(m, _) => {
-                match m.solver {
-                    Solver::Rk4 => m.rk4.step(&mut Ode(&mut m.inst), t, h, &mut m.x).map_err(|e| Failed("RK4 step", format!("{e:#}")))?,
-                }
+                m.integrate(t, h)?;
                 call!("fmi3SetTime", m.inst.set_time(t + h))?;
                 call!("fmi3SetContinuousStates", m.inst.set_continuous_states(&m.x))?;
                 let (mut event, mut terminate) = (false, false);

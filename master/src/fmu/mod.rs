@@ -7,7 +7,7 @@ mod backend;
 mod solver;
 mod structure;
 
-pub use solver::Solver;
+pub use solver::{Solver, Tolerance};
 
 use anyhow::{anyhow, bail, Context, Result};
 use backend::{Backend, Failed, Integrated};
@@ -74,6 +74,7 @@ pub enum Interface {
 pub struct LoadOptions {
     pub interface: Interface,
     pub solver: Solver,
+    pub tolerance: Tolerance,
 }
 
 /// Keeps the unpacked archive (and so the loaded library) alive; held,
@@ -161,7 +162,7 @@ impl Fmu {
             bail!("{}: no such FMU file", path.display());
         }
         let peek = fmi::import::peek_descr_path(path)
-            .map_err(|e| anyhow!("{}: cannot read the model description: {e}", path.display()))?;
+            .map_err(|e| anyhow!("{}: not an FMU archive with a readable modelDescription.xml: {e}", path.display()))?;
         let fmu = if peek.fmi_version.starts_with("3.") {
             Self::load3(path, instance_name, opts)?
         } else if peek.fmi_version.starts_with("2.") {
@@ -211,6 +212,7 @@ impl Fmu {
             Interface::ModelExchange => Backend::Me2(Integrated::new(
                 import.instantiate_me(instance_name, false, verbose).map_err(instantiate_failed)?,
                 opts.solver,
+                opts.tolerance,
                 st.continuous_states,
             )),
         };
@@ -258,6 +260,7 @@ impl Fmu {
                 Integrated::new(
                     import.instantiate_me(instance_name, false, verbose).map_err(instantiate_failed)?,
                     opts.solver,
+                    opts.tolerance,
                     st.continuous_states,
                 ),
                 Vec::new(),
@@ -303,7 +306,11 @@ impl Fmu {
     #[cold]
     fn fail(&self, what: &str, f: Failed) -> anyhow::Error {
         let Failed(call, detail) = f;
-        let reason = crate::capture::take_error(&self.name).unwrap_or(detail);
+        let logged = match self.fmi_version {
+            2 => crate::capture::take_error(&self.name),
+            _ => crate::capture::take_latest_error(),
+        };
+        let reason = logged.unwrap_or(detail);
         anyhow!("{} ({}): {call} {what}failed: {reason}", self.name, self.path.display())
     }
 

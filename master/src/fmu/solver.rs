@@ -1,12 +1,16 @@
-//! The master's own integrator for Model Exchange FMUs.
+//! The master's own integrators for Model Exchange FMUs, with the inputs
+//! held over each communication step (as a Co-Simulation FMU holds them).
 //!
-//! Classical RK4, one step per communication step, with the inputs held
-//! over the step (as a Co-Simulation FMU holds them). The stage and update
-//! expressions are written in the same order as the plant's own RK4
-//! (`fmu_plant::Plant::step`), so that with the plant's internal step equal
-//! to the communication step the two give the same doubles.
+//! * `rk4`: classical RK4, one step per communication step. Written by
+//!   hand because the stage and update expressions must be in the same
+//!   order as the plant's own RK4 (`fmu_plant::Plant::step`): with the
+//!   plant's internal step equal to the communication step the two then
+//!   give the same doubles, which is how the tests check the ME path.
+//! * `dopri5`: adaptive Dormand–Prince 5(4) from the `ode_solvers` crate,
+//!   restarted at every communication point (inputs jump there).
 
 use anyhow::Result;
+use std::cell::RefCell;
 
 /// What an integrator needs from a Model Exchange instance.
 pub trait OdeSystem {
@@ -21,6 +25,68 @@ pub enum Solver {
     /// Fixed-step RK4 at the communication step.
     #[default]
     Rk4,
+    /// Adaptive Dormand–Prince 5(4); tolerances from [`Tolerance`].
+    Dopri5,
+}
+
+/// Relative and absolute tolerance of the adaptive solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tolerance {
+    pub rtol: f64,
+    pub atol: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Tolerance { rtol: 1e-8, atol: 1e-10 }
+    }
+}
+
+/// `ode_solvers` calls the right-hand side through `&self` and cannot fail:
+/// the FMU (which needs `&mut`) sits in a `RefCell`, and the first error is
+/// kept and stops the integration at the next accepted step.
+struct Rhs<'a, S> {
+    sys: RefCell<&'a mut S>,
+    error: &'a RefCell<Option<anyhow::Error>>,
+}
+
+type DVec = ode_solvers::DVector<f64>;
+
+impl<S: OdeSystem> ode_solvers::System<f64, DVec> for Rhs<'_, S> {
+    fn system(&self, t: f64, y: &DVec, dy: &mut DVec) {
+        if self.error.borrow().is_some() {
+            dy.fill(0.0);
+            return;
+        }
+        if let Err(e) = self.sys.borrow_mut().derivatives_at(t, y.as_slice(), dy.as_mut_slice()) {
+            *self.error.borrow_mut() = Some(e);
+            dy.fill(0.0);
+        }
+    }
+
+    fn solout(&mut self, _t: f64, _y: &DVec, _dy: &DVec) -> bool {
+        self.error.borrow().is_some()
+    }
+}
+
+/// Advance `x` from `t` to `t + h` with Dopri5 at the given tolerances.
+pub fn dopri5_step(sys: &mut impl OdeSystem, t: f64, h: f64, x: &mut [f64], tol: Tolerance) -> Result<()> {
+    let error = RefCell::new(None);
+    let rhs = Rhs { sys: RefCell::new(sys), error: &error };
+    let mut stepper = ode_solvers::Dopri5::new(rhs, t, t + h, h, DVec::from_column_slice(x), tol.rtol, tol.atol);
+    let result = stepper.integrate();
+    let end = stepper.y_out().last().cloned();
+    drop(stepper);
+    if let Some(e) = error.into_inner() {
+        return Err(e.context(format!("Dopri5 step from t = {t} s")));
+    }
+    result.map_err(|e| anyhow::anyhow!("Dopri5 step from t = {t} s: {e}"))?;
+    let end = end.ok_or_else(|| anyhow::anyhow!("Dopri5 step from t = {t} s gave no output"))?;
+    x.copy_from_slice(end.as_slice());
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        anyhow::bail!("Dopri5 step from t = {t} s: state {i} is no longer finite");
+    }
+    Ok(())
 }
 
 /// Scratch vectors for one RK4 step, allocated once per instance.
@@ -83,5 +149,33 @@ mod tests {
         let taylor = 1.0 - h + h * h / 2.0 - h.powi(3) / 6.0 + h.powi(4) / 24.0;
         assert!((x[0] - taylor).abs() < 1e-15, "{} vs {taylor}", x[0]);
         assert!((x[0] - (-h).exp()).abs() < 1e-7);
+    }
+
+    #[test]
+    fn dopri5_meets_its_tolerance_over_many_steps() {
+        let mut x = [1.0];
+        for k in 0..100 {
+            dopri5_step(&mut Decay, k as f64 * 0.05, 0.05, &mut x, Tolerance::default()).unwrap();
+        }
+        assert!((x[0] - (-5.0f64).exp()).abs() < 1e-9, "{}", x[0]);
+    }
+
+    struct Fails;
+    impl OdeSystem for Fails {
+        fn derivatives_at(&mut self, t: f64, _x: &[f64], dx: &mut [f64]) -> Result<()> {
+            if t > 0.5 {
+                anyhow::bail!("singular at t = {t}");
+            }
+            dx[0] = 1.0;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_failing_right_hand_side_is_reported_by_both_solvers() {
+        let e = dopri5_step(&mut Fails, 0.0, 1.0, &mut [0.0], Tolerance::default()).unwrap_err();
+        assert!(format!("{e:#}").contains("singular"), "{e:#}");
+        let e = Rk4::new(1).step(&mut Fails, 0.0, 1.0, &mut [0.0]).unwrap_err();
+        assert!(format!("{e:#}").contains("singular"), "{e:#}");
     }
 }
