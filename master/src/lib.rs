@@ -9,9 +9,11 @@
 //! * [`record`], [`summary`], [`plots`]: what a run leaves on disk;
 //! * [`direct`]: the same mission without FMI, for tests and the benchmark;
 //! * [`simulate`]: one FMU driven by an input CSV;
-//! * [`bench`]: FMI against direct calls, side by side.
+//! * [`bench`]: FMI against direct calls, side by side;
+//! * [`campaign`]: robustness campaigns over drawn parameters, on every core.
 
 pub mod bench;
+pub mod campaign;
 pub mod capture;
 pub mod cosim;
 pub mod direct;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "gannet-master", version, about = "Co-simulation master for FMI 2.0 Co-Simulation FMUs")]
+#[command(name = "gannet-master", version, about = "Co-simulation master for FMI 2.0 and 3.0 FMUs (Co-Simulation, and Model Exchange with its own solver)")]
 struct Cli {
     /// Print the FMUs' debug messages too
     #[arg(short, long, global = true)]
@@ -32,6 +32,8 @@ enum Command {
     Simulate(master::simulate::Args),
     /// Benchmark: the paper mission through FMI against direct calls of the model crates
     Bench(master::bench::Args),
+    /// Run a campaign (many missions over drawn parameters) on every core
+    Campaign(master::campaign::Args),
 }
 
 fn main() -> ExitCode {
@@ -56,6 +58,7 @@ fn main() -> ExitCode {
         }
         Command::Simulate(args) => master::simulate::main(args),
         Command::Bench(args) => master::bench::main(args),
+        Command::Campaign(args) => master::campaign::main(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -204,6 +204,10 @@ impl Backend {
         }
     }
 
+    pub fn reset(&mut self) -> R {
+        both2!(self, i => call!("fmi2Reset", Common2::reset(i)), j, _b => call!("fmi3Reset", Common3::reset(j)))
+    }
+
     pub fn terminate(&mut self) {
         both2!(self, i => { let _ = Common2::terminate(i); }, j, _b => { let _ = Common3::terminate(j); })
     }

@@ -49,6 +49,8 @@ pub struct VarInfo {
     /// For outputs: the inputs (by name) it depends on directly; `None`
     /// where the model description says "all".
     pub output_deps: Option<Vec<String>>,
+    /// The start value of a Real (Float64) scalar, from the model description.
+    pub start: Option<f64>,
 }
 
 /// A value of any type, as read from a system file.
@@ -199,7 +201,11 @@ impl Fmu {
                     E::String => VarType::String,
                 };
                 let output_deps = st.output_deps.get(&v.name).cloned().flatten();
-                VarInfo { name: v.name.clone(), vr: v.value_reference, ty, causality: causality2(&v.causality), output_deps }
+                let start = match &v.elem {
+                    E::Real(r) => r.start,
+                    _ => None,
+                };
+                VarInfo { name: v.name.clone(), vr: v.value_reference, ty, causality: causality2(&v.causality), output_deps, start }
             })
             .collect();
         let model_name = md.model_name.clone();
@@ -236,16 +242,17 @@ impl Fmu {
         for (v, a) in md.model_variables.variables.iter().zip(md.model_variables.iter_abstract()) {
             use fmi::fmi3::schema::Variable as V;
             // the master moves the four types our FMUs and most others use
-            let ty = match v {
-                V::Float64(_) => VarType::Real,
-                V::Int32(_) => VarType::Integer,
-                V::Boolean(_) => VarType::Boolean,
-                V::String(_) => VarType::String,
+            use fmi::fmi3::schema::InitializableVariableTrait;
+            let (ty, start) = match v {
+                V::Float64(f) => (VarType::Real, f.start().and_then(|s| (s.len() == 1).then(|| s[0]))),
+                V::Int32(_) => (VarType::Integer, None),
+                V::Boolean(_) => (VarType::Boolean, None),
+                V::String(_) => (VarType::String, None),
                 _ => continue,
             };
             let name = a.name().to_string();
             let output_deps = st.output_deps.get(&name).cloned().flatten();
-            vars.push(VarInfo { name, vr: a.value_reference(), ty, causality: causality3(a.causality()), output_deps });
+            vars.push(VarInfo { name, vr: a.value_reference(), ty, causality: causality3(a.causality()), output_deps, start });
         }
         let model_name = md.model_name.clone();
         let verbose = crate::capture::verbose();
@@ -378,5 +385,11 @@ impl Fmu {
 
     pub fn terminate(&mut self) {
         self.backend.terminate()
+    }
+
+    /// Back to the state after instantiation (start values), for the next
+    /// run of a campaign on the same instance.
+    pub fn reset(&mut self) -> Result<()> {
+        self.backend.reset().map_err(|e| self.fail("", e))
     }
 }

@@ -1,0 +1,273 @@
+//! Robustness campaigns: the paper mission over many drawn vehicles (and
+//! autopilot settings), in parallel on every core.
+//!
+//! * [`spec`]: the campaign file;
+//! * [`draw`]: what each run sets, a pure function of the run index;
+//! * [`report`]: the row of a run, `runs.csv`, `summary.json`, plots.
+//!
+//! Each worker thread loads its own FMU instances once (instances are not
+//! `Send`) and resets them between runs; runs are handed out one at a time,
+//! so the table depends only on the campaign, never on the number of
+//! workers or on which worker ran what.
+
+pub mod draw;
+pub mod report;
+pub mod spec;
+
+use crate::cosim::{self, INTERRUPTED};
+use crate::fmu::{Causality, Value, VarType};
+use crate::system::{Port, System};
+use anyhow::{anyhow, bail, Context, Result};
+use draw::{Draw, Setting};
+use report::Row;
+use spec::{Campaign, Dist};
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+#[derive(clap::Args)]
+pub struct Args {
+    /// The campaign file (TOML), e.g. campaigns/adaptation_study.toml
+    campaign: PathBuf,
+    /// Output folder [default: results/campaigns/<campaign file name>]
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads [default: every core]
+    #[arg(long)]
+    workers: Option<usize>,
+    /// Run only the runs first .. first + count (a chunk, for a cluster)
+    #[arg(long, default_value_t = 0)]
+    first: usize,
+    #[arg(long)]
+    count: Option<usize>,
+    /// Do not write the SVG plots
+    #[arg(long)]
+    no_plots: bool,
+    /// Print the number of runs (draws x level combinations) and exit
+    #[arg(long)]
+    print_runs: bool,
+}
+
+/// Where a target goes and the value a `scale` multiplies.
+#[derive(Clone)]
+struct Target {
+    port: Port,
+    base: Option<f64>,
+}
+
+/// Check every target against the loaded system: a Real parameter or
+/// input of one of its instances; `scale` needs a base value (the mission's
+/// own setting, or the start value of the model description).
+fn resolve(c: &Campaign, sys: &System) -> Result<HashMap<String, Target>> {
+    let mut out = HashMap::new();
+    let mut wanted: Vec<(&str, &str, bool)> = Vec::new();
+    for e in &c.entries {
+        for (t, at) in &e.targets {
+            wanted.push((t, at, e.scale));
+        }
+    }
+    for p in &c.polars {
+        wanted.push((&p.north.0, &p.north.1, false));
+        wanted.push((&p.east.0, &p.east.1, false));
+    }
+    for (t, at, scale) in wanted {
+        let (inst, var) = t.split_once('.').ok_or_else(|| anyhow!("{at}: `{t}` is not `instance.variable`"))?;
+        let i = sys.fmus.iter().position(|f| f.name == inst).ok_or_else(|| {
+            let names: Vec<&str> = sys.fmus.iter().map(|f| f.name.as_str()).collect();
+            anyhow!("{at}: the mission has no instance `{inst}` (instances: {})", names.join(", "))
+        })?;
+        let v = sys.fmus[i]
+            .var(var)
+            .ok_or_else(|| anyhow!("{at}: instance `{inst}` ({}) has no variable `{var}`", sys.fmus[i].model_name))?;
+        if v.ty != VarType::Real || !matches!(v.causality, Causality::Parameter | Causality::Input) {
+            bail!("{at}: `{t}` must be a Real parameter or input to be varied");
+        }
+        let set_by_mission = sys.parameters.iter().find(|(p, _)| p.fmu == i && p.var.vr == v.vr).and_then(|(_, val)| match val {
+            Value::Real(x) => Some(*x),
+            Value::Integer(x) => Some(*x as f64),
+            _ => None,
+        });
+        let base = set_by_mission.or(v.start);
+        if scale && base.is_none() {
+            bail!("{at}: `{t}` has no start value to scale");
+        }
+        out.insert(t.to_string(), Target { port: Port { fmu: i, var: v.clone() }, base });
+    }
+    Ok(out)
+}
+
+/// One worker's system, reused from run to run.
+struct Worker<'a> {
+    campaign: &'a Campaign,
+    sys: System,
+    base_parameters: Vec<(Port, Value)>,
+    targets: HashMap<String, Target>,
+    fresh: bool,
+}
+
+impl<'a> Worker<'a> {
+    fn new(c: &'a Campaign) -> Result<Self> {
+        let mut sys = System::load(&c.system)?;
+        if let Some(t) = c.stop_time {
+            sys.stop_time = t;
+        }
+        let targets = resolve(c, &sys)?;
+        let base_parameters = sys.parameters.clone();
+        Ok(Worker { campaign: c, sys, base_parameters, targets, fresh: true })
+    }
+
+    fn run(&mut self, d: &Draw) -> Result<Row> {
+        if !self.fresh {
+            let mut reset = Ok(());
+            for f in &mut self.sys.fmus {
+                reset = reset.and(f.reset());
+            }
+            if reset.is_err() {
+                // an FMU that cannot reset is loaded again
+                *self = Worker::new(self.campaign)?;
+            }
+        }
+        self.fresh = false;
+        let mut params = self.base_parameters.clone();
+        for (t, s) in &d.settings {
+            let target = &self.targets[t];
+            let value = match *s {
+                Setting::Value(x) => x,
+                Setting::Scale(k) => k * target.base.expect("checked by resolve"),
+            };
+            params.retain(|(p, _)| !(p.fmu == target.port.fmu && p.var.vr == target.port.var.vr));
+            params.push((target.port.clone(), Value::Real(value)));
+        }
+        self.sys.parameters = params;
+        let label = self.campaign.path.display().to_string();
+        Ok(match cosim::run(&mut self.sys, None, None) {
+            Ok(outcome) => Row::from_summary(d.run, d.draw, d.numbers.clone(), &crate::summary::summarize(&label, &outcome)),
+            Err(e) => Row::failed(d.run, d.draw, d.numbers.clone(), format!("{e:#}")),
+        })
+    }
+}
+
+/// Run `runs` of the campaign on `workers` threads; rows in run order.
+pub fn execute(c: &Campaign, runs: Range<usize>, workers: usize, bar: Option<&indicatif::ProgressBar>) -> Result<Vec<Row>> {
+    // load once here: a campaign that cannot start says so before any thread
+    drop(Worker::new(c)?);
+    let next = AtomicUsize::new(runs.start);
+    let (tx, rx) = std::sync::mpsc::channel::<Result<Row>>();
+    let n = runs.len();
+    let mut rows: Vec<Row> = Vec::with_capacity(n);
+    std::thread::scope(|scope| -> Result<()> {
+        for _ in 0..workers.max(1).min(n.max(1)) {
+            let tx = tx.clone();
+            let (next, end) = (&next, runs.end);
+            scope.spawn(move || {
+                let mut worker = match Worker::new(c) {
+                    Ok(w) => w,
+                    Err(e) => {
+                        let _ = tx.send(Err(e));
+                        return;
+                    }
+                };
+                loop {
+                    if INTERRUPTED.load(Ordering::Relaxed) {
+                        return;
+                    }
+                    let r = next.fetch_add(1, Ordering::Relaxed);
+                    if r >= end {
+                        return;
+                    }
+                    let row = worker.run(&draw::draw(c, r));
+                    let stop = row.is_err();
+                    if tx.send(row).is_err() || stop {
+                        return;
+                    }
+                }
+            });
+        }
+        drop(tx);
+        for row in rx {
+            rows.push(row?);
+            if let Some(b) = bar {
+                b.inc(1);
+            }
+        }
+        Ok(())
+    })?;
+    if INTERRUPTED.load(Ordering::Relaxed) && rows.len() < n {
+        bail!("interrupted (Ctrl-C) after {} of {n} runs", rows.len());
+    }
+    rows.sort_by_key(|r| r.run);
+    Ok(rows)
+}
+
+/// Indices in the drawn numbers of the entries with `values` (the levels).
+fn level_columns(c: &Campaign) -> Vec<usize> {
+    c.entries.iter().enumerate().filter(|(_, e)| matches!(e.dist, Dist::Values(_))).map(|(i, _)| i).collect()
+}
+
+pub struct Written {
+    pub rows: Vec<Row>,
+    pub summary: report::CampaignSummary,
+    pub files: Vec<PathBuf>,
+}
+
+/// Run a campaign (or a chunk of it) and write its table, summary and plots.
+pub fn run_to(c: &Campaign, out: &Path, runs: Range<usize>, workers: usize, plots: bool, progress: bool) -> Result<Written> {
+    std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let bar = progress.then(|| {
+        let b = indicatif::ProgressBar::new(runs.len() as u64);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed} (eta {eta})").expect("valid template"),
+        );
+        b
+    });
+    let rows = execute(c, runs, workers, bar.as_ref())?;
+    if let Some(b) = &bar {
+        b.finish_and_clear();
+    }
+    let drawn = c.drawn_columns();
+    let csv = out.join("runs.csv");
+    report::write_csv(&csv, &drawn, &rows)?;
+    let summary = report::summarize(&c.path.display().to_string(), c.seed, c.draws, &drawn, &level_columns(c), &rows);
+    let json = out.join("summary.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n").with_context(|| format!("{}: cannot write", json.display()))?;
+    let mut files = vec![csv, json];
+    if plots {
+        let mut levels: Vec<Option<Vec<f64>>> =
+            c.entries.iter().map(|e| if let Dist::Values(v) = &e.dist { Some(v.clone()) } else { None }).collect();
+        levels.resize(drawn.len(), None);
+        files.extend(report::plots(out, &drawn, &levels, &rows)?);
+    }
+    Ok(Written { rows, summary, files })
+}
+
+pub fn main(args: Args) -> Result<()> {
+    let c = Campaign::load(&args.campaign)?;
+    let total = c.runs();
+    if args.print_runs {
+        println!("{total}");
+        return Ok(());
+    }
+    let count = args.count.unwrap_or(total.saturating_sub(args.first));
+    let runs = args.first..(args.first + count);
+    if runs.end > total || runs.is_empty() {
+        bail!("runs {}..{} are not within the campaign's {total} runs", runs.start, runs.end);
+    }
+    let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let stem = args.campaign.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "campaign".into());
+    let out = args.out.unwrap_or_else(|| PathBuf::from("results/campaigns").join(stem));
+    let progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let start = std::time::Instant::now();
+    let w = run_to(&c, &out, runs.clone(), workers, !args.no_plots, progress)?;
+    let secs = start.elapsed().as_secs_f64();
+    print!("{}", w.summary.text());
+    println!(
+        "{} runs on {workers} worker(s) in {secs:.2} s ({:.1} runs/s)",
+        runs.len(),
+        runs.len() as f64 / secs
+    );
+    for f in &w.files {
+        println!("wrote {}", f.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,397 @@
+//! What a campaign leaves on disk: one row per run (`runs.csv`), a summary
+//! with the completion rate and percentiles (`summary.json`, overall and per
+//! combination of levels), and SVG plots: histograms, and the tracking
+//! error against each varied number.
+
+use crate::summary::Summary;
+use anyhow::{anyhow, Context, Result};
+use plotters::prelude::*;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// The estimates whose final error (final − true) a row reports.
+pub const ESTIMATES: [&str; 6] = ["m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"];
+const TAUS: [&str; 3] = ["tau_X", "tau_Z", "tau_N"];
+
+/// One run: what was drawn and how the mission went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub run: usize,
+    pub draw: usize,
+    pub numbers: Vec<f64>,
+    pub completed: bool,
+    pub completion_time: Option<f64>,
+    pub end_time: f64,
+    pub tracking_rms: Option<f64>,
+    pub tracking_max: Option<f64>,
+    pub heading_rms: Option<f64>,
+    pub heading_max: Option<f64>,
+    pub max_abs_tau: [Option<f64>; 3],
+    pub estimate_errors: [Option<f64>; 6],
+    pub error: Option<String>,
+}
+
+impl Row {
+    pub fn from_summary(run: usize, draw: usize, numbers: Vec<f64>, s: &Summary) -> Row {
+        let est = |name: &str| {
+            s.estimates.iter().find(|e| e.name == name).and_then(|e| e.true_value.map(|t| e.final_value - t))
+        };
+        Row {
+            run,
+            draw,
+            numbers,
+            completed: s.completed,
+            completion_time: s.completion_time,
+            end_time: s.end_time,
+            tracking_rms: s.tracking_error.map(|e| e.rms),
+            tracking_max: s.tracking_error.map(|e| e.max),
+            heading_rms: s.heading_error.map(|e| e.rms),
+            heading_max: s.heading_error.map(|e| e.max),
+            max_abs_tau: TAUS.map(|t| s.max_abs_tau.get(t).copied()),
+            estimate_errors: ESTIMATES.map(est),
+            error: s.error.clone(),
+        }
+    }
+
+    /// A run that failed before it produced a row (e.g. a refused parameter).
+    pub fn failed(run: usize, draw: usize, numbers: Vec<f64>, error: String) -> Row {
+        Row {
+            run,
+            draw,
+            numbers,
+            completed: false,
+            completion_time: None,
+            end_time: 0.0,
+            tracking_rms: None,
+            tracking_max: None,
+            heading_rms: None,
+            heading_max: None,
+            max_abs_tau: [None; 3],
+            estimate_errors: [None; 6],
+            error: Some(error),
+        }
+    }
+}
+
+pub fn header(drawn: &[String]) -> Vec<String> {
+    let mut h = vec!["run".to_string(), "draw".to_string()];
+    h.extend(drawn.iter().cloned());
+    h.extend(
+        ["completed", "completion_time", "end_time", "tracking_rms", "tracking_max", "heading_rms", "heading_max"]
+            .map(String::from),
+    );
+    h.extend(TAUS.iter().map(|t| format!("max_abs_{t}")));
+    h.extend(ESTIMATES.iter().map(|e| format!("{e}_error")));
+    h.push("error".into());
+    h
+}
+
+/// Numbers in Rust's shortest round-trip form: the CSV holds the doubles.
+fn num(x: Option<f64>) -> String {
+    x.map(|v| format!("{v}")).unwrap_or_default()
+}
+
+pub fn write_csv(path: &Path, drawn: &[String], rows: &[Row]) -> Result<()> {
+    let mut w = csv::Writer::from_path(path).with_context(|| format!("{}: cannot create", path.display()))?;
+    w.write_record(header(drawn))?;
+    for r in rows {
+        let mut rec = vec![r.run.to_string(), r.draw.to_string()];
+        rec.extend(r.numbers.iter().map(|x| num(Some(*x))));
+        rec.push(r.completed.to_string());
+        rec.extend([r.completion_time, Some(r.end_time), r.tracking_rms, r.tracking_max, r.heading_rms, r.heading_max].map(num));
+        rec.extend(r.max_abs_tau.map(num));
+        rec.extend(r.estimate_errors.map(num));
+        rec.push(r.error.clone().unwrap_or_default());
+        w.write_record(&rec)?;
+    }
+    w.flush().with_context(|| format!("{}: cannot write", path.display()))?;
+    Ok(())
+}
+
+/// Percentiles (linear interpolation between order statistics).
+#[derive(Debug, Clone, Copy, Serialize, PartialEq)]
+pub struct Spread {
+    pub n: usize,
+    pub min: f64,
+    pub p5: f64,
+    pub p50: f64,
+    pub p95: f64,
+    pub max: f64,
+    pub mean: f64,
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    let x = p * (sorted.len() - 1) as f64;
+    let (i, f) = (x.floor() as usize, x - x.floor());
+    if i + 1 < sorted.len() {
+        sorted[i] + f * (sorted[i + 1] - sorted[i])
+    } else {
+        sorted[i]
+    }
+}
+
+pub fn spread(values: impl Iterator<Item = f64>) -> Option<Spread> {
+    let mut v: Vec<f64> = values.collect();
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    Some(Spread {
+        n: v.len(),
+        min: v[0],
+        p5: percentile(&v, 0.05),
+        p50: percentile(&v, 0.5),
+        p95: percentile(&v, 0.95),
+        max: v[v.len() - 1],
+        mean: v.iter().sum::<f64>() / v.len() as f64,
+    })
+}
+
+/// Field names follow the CSV columns (`max_abs_tau_X`: the DOF's letter).
+#[allow(non_snake_case)]
+#[derive(Debug, Serialize)]
+pub struct Group {
+    /// The levels of this group (empty for the whole campaign).
+    pub levels: BTreeMap<String, f64>,
+    pub runs: usize,
+    pub completed: usize,
+    pub completion_rate: f64,
+    pub failed: usize,
+    pub completion_time: Option<Spread>,
+    pub tracking_rms: Option<Spread>,
+    pub tracking_max: Option<Spread>,
+    pub max_abs_tau_X: Option<Spread>,
+    pub max_abs_tau_Z: Option<Spread>,
+    pub max_abs_tau_N: Option<Spread>,
+    /// |final − true| of the surge mass estimate.
+    pub m_x_hat_abs_error: Option<Spread>,
+}
+
+fn group(levels: BTreeMap<String, f64>, rows: &[&Row]) -> Group {
+    let completed = rows.iter().filter(|r| r.completed).count();
+    Group {
+        levels,
+        runs: rows.len(),
+        completed,
+        completion_rate: if rows.is_empty() { 0.0 } else { completed as f64 / rows.len() as f64 },
+        failed: rows.iter().filter(|r| r.error.is_some()).count(),
+        completion_time: spread(rows.iter().filter_map(|r| r.completion_time)),
+        tracking_rms: spread(rows.iter().filter_map(|r| r.tracking_rms)),
+        tracking_max: spread(rows.iter().filter_map(|r| r.tracking_max)),
+        max_abs_tau_X: spread(rows.iter().filter_map(|r| r.max_abs_tau[0])),
+        max_abs_tau_Z: spread(rows.iter().filter_map(|r| r.max_abs_tau[1])),
+        max_abs_tau_N: spread(rows.iter().filter_map(|r| r.max_abs_tau[2])),
+        m_x_hat_abs_error: spread(rows.iter().filter_map(|r| r.estimate_errors[0].map(f64::abs))),
+    }
+}
+
+#[derive(Debug, Serialize)]
+pub struct CampaignSummary {
+    pub campaign: String,
+    pub seed: u64,
+    pub draws: usize,
+    pub all: Group,
+    /// One group per combination of `values` levels (the arms of a study).
+    pub by_level: Vec<Group>,
+}
+
+/// `level_columns`: indices into `numbers` of the entries with `values`.
+pub fn summarize(campaign: &str, seed: u64, draws: usize, drawn: &[String], level_columns: &[usize], rows: &[Row]) -> CampaignSummary {
+    let all = group(BTreeMap::new(), &rows.iter().collect::<Vec<_>>());
+    let mut by: BTreeMap<Vec<u64>, Vec<&Row>> = BTreeMap::new();
+    if !level_columns.is_empty() {
+        for r in rows {
+            by.entry(level_columns.iter().map(|&i| r.numbers[i].to_bits()).collect()).or_default().push(r);
+        }
+    }
+    let by_level = by
+        .into_values()
+        .map(|rs| {
+            let levels = level_columns.iter().map(|&i| (drawn[i].clone(), rs[0].numbers[i])).collect();
+            group(levels, &rs)
+        })
+        .collect();
+    CampaignSummary { campaign: campaign.to_string(), seed, draws, all, by_level }
+}
+
+impl CampaignSummary {
+    pub fn text(&self) -> String {
+        let line = |g: &Group| {
+            let levels: Vec<String> = g.levels.iter().map(|(k, v)| format!("{k} = {v}")).collect();
+            let label = if levels.is_empty() { "all runs".to_string() } else { levels.join(", ") };
+            let f = |s: Option<Spread>| s.map_or("-".to_string(), |s| format!("{:.3} / {:.3} / {:.3}", s.p5, s.p50, s.p95));
+            format!(
+                "{label}: {} runs, completed {} ({:.1} %), failed {}; completion time p5/p50/p95 {} s; tracking max {} m; |m_x_hat - m_x| {} kg\n",
+                g.runs,
+                g.completed,
+                100.0 * g.completion_rate,
+                g.failed,
+                f(g.completion_time),
+                f(g.tracking_max),
+                f(g.m_x_hat_abs_error),
+            )
+        };
+        let mut s = line(&self.all);
+        for g in &self.by_level {
+            s.push_str(&line(g));
+        }
+        s
+    }
+}
+
+fn e<E: std::fmt::Debug>(err: E) -> anyhow::Error {
+    anyhow!("plotting: {err:?}")
+}
+
+fn bounds(v: &[f64]) -> (f64, f64) {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let pad = ((hi - lo) * 0.05).max(1e-6);
+    (lo - pad, hi + pad)
+}
+
+fn histogram(path: &Path, title: &str, x_desc: &str, values: &[f64]) -> Result<()> {
+    let root = SVGBackend::new(path, (720, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let (lo, hi) = bounds(values);
+    let bins = 30usize;
+    let w = (hi - lo) / bins as f64;
+    let mut counts = vec![0usize; bins];
+    for v in values {
+        counts[(((v - lo) / w) as usize).min(bins - 1)] += 1;
+    }
+    let top = *counts.iter().max().unwrap_or(&1) as f64 * 1.1 + 1.0;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d(lo..hi, 0.0..top)
+        .map_err(e)?;
+    chart.configure_mesh().x_desc(x_desc).y_desc("runs").draw().map_err(e)?;
+    chart
+        .draw_series(counts.iter().enumerate().map(|(i, &c)| {
+            let x0 = lo + i as f64 * w;
+            Rectangle::new([(x0, 0.0), (x0 + w, c as f64)], BLUE.mix(0.6).filled())
+        }))
+        .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// `levels`: for an entry with `values`, the points sit at the level's
+/// index (spread a little so that they do not hide one another), labelled
+/// with the level.
+fn scatter(path: &Path, x_desc: &str, points: &[(f64, f64, bool)], levels: Option<&[f64]>) -> Result<()> {
+    let root = SVGBackend::new(path, (720, 420)).into_drawing_area();
+    root.fill(&WHITE).map_err(e)?;
+    let points: Vec<(f64, f64, bool)> = match levels {
+        None => points.to_vec(),
+        Some(levels) => points
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let at = levels.iter().position(|l| *l == p.0).unwrap_or(0) as f64;
+                let jitter = ((i * 37) % 21) as f64 / 20.0 - 0.5;
+                (at + 0.3 * jitter, p.1, p.2)
+            })
+            .collect(),
+    };
+    let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+    let (x0, x1) = match levels {
+        None => bounds(&xs),
+        Some(l) => (-0.5, l.len() as f64 - 0.5),
+    };
+    // a log scale: centimetres and the lost vehicles' hundreds of metres
+    let positive = points.iter().map(|p| p.1).filter(|y| *y > 0.0);
+    let (lo, hi) = positive.fold((f64::INFINITY, 0.0f64), |(a, b), y| (a.min(y), b.max(y)));
+    let (y0, y1) = if lo.is_finite() { (lo * 0.8, hi * 1.25) } else { (1e-3, 1.0) };
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("tracking error against {x_desc}"), ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(55)
+        .build_cartesian_2d(x0..x1, (y0..y1).log_scale())
+        .map_err(e)?;
+    let label = |x: &f64| match levels {
+        None => format!("{x:.3}"),
+        Some(l) => {
+            let i = x.round();
+            if (x - i).abs() < 1e-6 && i >= 0.0 && (i as usize) < l.len() {
+                format!("{}", l[i as usize])
+            } else {
+                String::new()
+            }
+        }
+    };
+    let mut mesh = chart.configure_mesh();
+    mesh.x_desc(x_desc).y_desc("max |p - p_d| (m), log scale").x_label_formatter(&label);
+    if let Some(l) = levels {
+        mesh.x_labels(l.len() * 2 + 1);
+    }
+    mesh.draw().map_err(e)?;
+    let points = &points;
+    for (done, colour, label) in [(true, BLUE, "completed"), (false, RED, "not completed")] {
+        chart
+            .draw_series(points.iter().filter(|p| p.2 == done).map(|p| Circle::new((p.0, p.1), 3, colour.filled())))
+            .map_err(e)?
+            .label(label)
+            .legend(move |(x, y)| Circle::new((x, y), 3, colour.filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .draw()
+        .map_err(e)?;
+    root.present().map_err(e)?;
+    Ok(())
+}
+
+/// File names carry the column name with anything but [A-Za-z0-9_] as `_`.
+fn file_part(name: &str) -> String {
+    name.chars().map(|c| if c.is_ascii_alphanumeric() || c == '_' { c } else { '_' }).collect()
+}
+
+/// `levels[i]`: the levels of drawn column i, if it is an entry with `values`.
+pub fn plots(out: &Path, drawn: &[String], levels: &[Option<Vec<f64>>], rows: &[Row]) -> Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let tracking: Vec<f64> = rows.iter().filter_map(|r| r.tracking_max).collect();
+    if !tracking.is_empty() {
+        let p = out.join("hist_tracking_max.svg");
+        histogram(&p, "maximum tracking error per run", "max |p - p_d| (m)", &tracking)?;
+        written.push(p);
+    }
+    let times: Vec<f64> = rows.iter().filter_map(|r| r.completion_time).collect();
+    if !times.is_empty() {
+        let p = out.join("hist_completion_time.svg");
+        histogram(&p, "mission completion time (completed runs)", "t (s)", &times)?;
+        written.push(p);
+    }
+    for (i, name) in drawn.iter().enumerate() {
+        let points: Vec<(f64, f64, bool)> =
+            rows.iter().filter_map(|r| r.tracking_max.map(|t| (r.numbers[i], t, r.completed))).collect();
+        if points.is_empty() {
+            continue;
+        }
+        let p = out.join(format!("tracking_max_vs_{}.svg", file_part(name)));
+        scatter(&p, name, &points, levels.get(i).and_then(|l| l.as_deref()))?;
+        written.push(p);
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn percentiles_interpolate_like_numpy() {
+        let s = spread([4.0, 1.0, 3.0, 2.0, 5.0].into_iter()).unwrap();
+        assert_eq!((s.min, s.p50, s.max, s.mean), (1.0, 3.0, 5.0, 3.0));
+        assert!((s.p5 - 1.2).abs() < 1e-12 && (s.p95 - 4.8).abs() < 1e-12, "{s:?}");
+        assert!(spread(std::iter::empty()).is_none());
+    }
+}

@@ -1,0 +1,267 @@
+//! The campaign file: a base mission, distributions over FMU parameters by
+//! name, the number of draws and a seed. Errors name the file, the line and
+//! the entry at fault.
+//!
+//! ```toml
+//! [campaign]
+//! system = "../missions/paper.toml"   # the base mission, relative to this file
+//! draws = 200                          # random draws; each runs at every combination of `values`
+//! seed = 2026
+//! stop_time = 1500.0                   # optional: overrides the mission's
+//!
+//! [[vary]]                             # one number per draw, set on every target
+//! name = "mass_scale"                  # the column (default: the first target)
+//! targets = ["plant.m_x", "plant.m_y", "plant.m_z"]
+//! uniform = [0.5, 1.5]                 # or normal = [mean, sd], or values = [...]
+//! scale = true                         # multiply each target's base value (default: set it)
+//!
+//! [[vary_polar]]                       # a magnitude and a direction, set as two components
+//! name = "current"
+//! north = "plant.current_N"
+//! east = "plant.current_E"
+//! magnitude = { uniform = [0.0, 0.2] }
+//! direction_deg = { uniform = [0.0, 360.0] }
+//! ```
+//!
+//! `values` are levels, not draws: the campaign crosses them with the random
+//! draws, so every level sees the same drawn plants (a paired comparison).
+
+use anyhow::{anyhow, Context, Result};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FileToml {
+    campaign: CampaignToml,
+    #[serde(default)]
+    vary: Vec<VaryToml>,
+    #[serde(default)]
+    vary_polar: Vec<PolarToml>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct CampaignToml {
+    system: Spanned<String>,
+    draws: Spanned<i64>,
+    seed: u64,
+    stop_time: Option<Spanned<f64>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct VaryToml {
+    name: Option<String>,
+    target: Option<Spanned<String>>,
+    #[serde(default)]
+    targets: Vec<Spanned<String>>,
+    // the three distributions, as in DistToml (serde's `flatten` would lose
+    // the source spans)
+    uniform: Option<Spanned<Vec<f64>>>,
+    normal: Option<Spanned<Vec<f64>>>,
+    values: Option<Spanned<Vec<f64>>>,
+    #[serde(default)]
+    scale: bool,
+}
+
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct DistToml {
+    uniform: Option<Spanned<Vec<f64>>>,
+    normal: Option<Spanned<Vec<f64>>>,
+    values: Option<Spanned<Vec<f64>>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PolarToml {
+    name: String,
+    north: Spanned<String>,
+    east: Spanned<String>,
+    magnitude: Spanned<DistToml>,
+    direction_deg: Spanned<DistToml>,
+}
+
+/// A distribution of one number.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Dist {
+    Uniform(f64, f64),
+    Normal { mean: f64, sd: f64 },
+    /// Levels crossed with the draws.
+    Values(Vec<f64>),
+}
+
+/// One varied number and where it goes.
+#[derive(Debug, Clone)]
+pub struct Entry {
+    pub name: String,
+    /// `instance.variable`, with the source line for errors.
+    pub targets: Vec<(String, String)>,
+    pub dist: Dist,
+    pub scale: bool,
+}
+
+/// A vector drawn as magnitude and direction (degrees from north towards
+/// east), set as its north and east components.
+#[derive(Debug, Clone)]
+pub struct Polar {
+    pub name: String,
+    pub north: (String, String),
+    pub east: (String, String),
+    pub magnitude: Dist,
+    pub direction_deg: Dist,
+}
+
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    pub path: PathBuf,
+    pub system: PathBuf,
+    pub draws: usize,
+    pub seed: u64,
+    pub stop_time: Option<f64>,
+    pub entries: Vec<Entry>,
+    pub polars: Vec<Polar>,
+}
+
+struct Source<'a> {
+    path: &'a Path,
+    text: &'a str,
+}
+
+impl Source<'_> {
+    fn at(&self, span: std::ops::Range<usize>) -> String {
+        let line = self.text[..span.start.min(self.text.len())].matches('\n').count() + 1;
+        format!("{}:{line}", self.path.display())
+    }
+}
+
+fn dist(src: &Source, d: &DistToml, span: std::ops::Range<usize>, allow_values: bool) -> Result<Dist> {
+    let given = [d.uniform.is_some(), d.normal.is_some(), d.values.is_some()].iter().filter(|x| **x).count();
+    if given != 1 {
+        return Err(anyhow!("{}: give exactly one of `uniform`, `normal`, `values`", src.at(span)));
+    }
+    let finite = |v: &Spanned<Vec<f64>>| -> Result<()> {
+        if v.get_ref().iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            Err(anyhow!("{}: every number must be finite", src.at(v.span())))
+        }
+    };
+    if let Some(u) = &d.uniform {
+        finite(u)?;
+        return match u.get_ref().as_slice() {
+            [a, b] if a < b => Ok(Dist::Uniform(*a, *b)),
+            _ => Err(anyhow!("{}: uniform = [low, high] with low < high", src.at(u.span()))),
+        };
+    }
+    if let Some(n) = &d.normal {
+        finite(n)?;
+        return match n.get_ref().as_slice() {
+            [m, s] if *s > 0.0 => Ok(Dist::Normal { mean: *m, sd: *s }),
+            _ => Err(anyhow!("{}: normal = [mean, standard deviation] with a deviation > 0", src.at(n.span()))),
+        };
+    }
+    let v = d.values.as_ref().expect("one is given");
+    finite(v)?;
+    if !allow_values {
+        return Err(anyhow!("{}: `values` are levels of a [[vary]] entry; here use uniform or normal", src.at(v.span())));
+    }
+    if v.get_ref().is_empty() {
+        return Err(anyhow!("{}: `values` needs at least one value", src.at(v.span())));
+    }
+    Ok(Dist::Values(v.get_ref().clone()))
+}
+
+impl Campaign {
+    pub fn load(path: &Path) -> Result<Campaign> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
+        let src = Source { path, text: &text };
+        let doc: FileToml = toml::from_str(&text).map_err(|e| {
+            let at = e.span().map(|s| src.at(s)).unwrap_or_else(|| path.display().to_string());
+            anyhow!("{at}: {}", e.message())
+        })?;
+        let c = &doc.campaign;
+        let draws = *c.draws.get_ref();
+        if draws < 1 {
+            return Err(anyhow!("{}: draws = {draws} must be at least 1", src.at(c.draws.span())));
+        }
+        if let Some(s) = &c.stop_time {
+            if !(*s.get_ref() > 0.0 && s.get_ref().is_finite()) {
+                return Err(anyhow!("{}: stop_time must be > 0", src.at(s.span())));
+            }
+        }
+        let base = path.parent().unwrap_or(Path::new("."));
+        let system = base.join(c.system.get_ref());
+        if !system.exists() {
+            return Err(anyhow!("{}: system file {} does not exist", src.at(c.system.span()), system.display()));
+        }
+        let mut entries = Vec::new();
+        for v in &doc.vary {
+            let mut targets: Vec<&Spanned<String>> = v.targets.iter().collect();
+            targets.extend(v.target.iter());
+            let Some(first) = targets.first() else {
+                return Err(anyhow!("{}: a [[vary]] entry needs `target` or `targets`", path.display()));
+            };
+            let span = first.span();
+            let given = DistToml { uniform: v.uniform.clone(), normal: v.normal.clone(), values: v.values.clone() };
+            let d = dist(&src, &given, span.clone(), true)?;
+            entries.push(Entry {
+                name: v.name.clone().unwrap_or_else(|| first.get_ref().clone()),
+                targets: targets.iter().map(|t| (t.get_ref().clone(), src.at(t.span()))).collect(),
+                dist: d,
+                scale: v.scale,
+            });
+        }
+        let mut polars = Vec::new();
+        for p in &doc.vary_polar {
+            polars.push(Polar {
+                name: p.name.clone(),
+                north: (p.north.get_ref().clone(), src.at(p.north.span())),
+                east: (p.east.get_ref().clone(), src.at(p.east.span())),
+                magnitude: dist(&src, p.magnitude.get_ref(), p.magnitude.span(), false)?,
+                direction_deg: dist(&src, p.direction_deg.get_ref(), p.direction_deg.span(), false)?,
+            });
+        }
+        let mut names: Vec<String> = entries.iter().map(|e| e.name.clone()).collect();
+        for p in &polars {
+            names.push(format!("{}_magnitude", p.name));
+            names.push(format!("{}_direction_deg", p.name));
+        }
+        for (i, n) in names.iter().enumerate() {
+            if names[..i].contains(n) {
+                return Err(anyhow!("{}: two varied numbers are both called `{n}`; give one a `name`", path.display()));
+            }
+        }
+        Ok(Campaign {
+            path: path.to_path_buf(),
+            system,
+            draws: draws as usize,
+            seed: c.seed,
+            stop_time: c.stop_time.as_ref().map(|s| *s.get_ref()),
+            entries,
+            polars,
+        })
+    }
+
+    /// The columns of the drawn numbers, in file order.
+    pub fn drawn_columns(&self) -> Vec<String> {
+        let mut c: Vec<String> = self.entries.iter().map(|e| e.name.clone()).collect();
+        for p in &self.polars {
+            c.push(format!("{}_magnitude", p.name));
+            c.push(format!("{}_direction_deg", p.name));
+        }
+        c
+    }
+
+    /// Levels per entry with `values` (1 for random entries).
+    pub fn levels(&self) -> Vec<usize> {
+        self.entries.iter().map(|e| if let Dist::Values(v) = &e.dist { v.len() } else { 1 }).collect()
+    }
+
+    /// Every draw at every combination of levels.
+    pub fn runs(&self) -> usize {
+        self.draws * self.levels().iter().product::<usize>()
+    }
+}
