@@ -404,13 +404,17 @@ impl<M: FmuModel> Instance<M> {
                     }
                     *o = v;
                 }
-                None => match generated(self, vr) {
-                    Some(v) => *o = v?,
-                    None => return Err(Self::unknown(vt, vr)),
-                },
+                None => *o = Self::not_in_table(self, vt, vr, &generated)?,
             }
         }
         Ok(())
+    }
+
+    /// A value reference without a slot: a generated variable, or unknown.
+    #[cold]
+    #[inline(never)]
+    fn not_in_table<T>(&self, vt: VariableType, vr: u32, generated: &impl Fn(&Self, u32) -> Option<CallResult<T>>) -> CallResult<T> {
+        generated(self, vr).unwrap_or_else(|| Err(Self::unknown(vt, vr)))
     }
 
     /// The Reals that the description generates beside the table: `time`
@@ -434,6 +438,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// No Real that is not finite ever leaves the FMU: a model that produced
     /// one has failed (the error phase), and the call says which variable.
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         self.get_slots(VariableType::Real, |s| &s.real, vrs, out, |x: f64| x.is_finite(), Self::generated_real)
     }

@@ -96,28 +96,28 @@ macro_rules! both2 {
 }
 
 impl Backend {
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> R {
         both2!(self, i => call!("fmi2GetReal", i.get_real(vrs, out)), j, _b => call!("fmi3GetFloat64", j.get_float64(vrs, out)))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> R {
         both2!(self, i => call!("fmi2SetReal", i.set_real(vrs, values)), j, _b => call!("fmi3SetFloat64", j.set_float64(vrs, values)))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> R {
         both2!(self, i => call!("fmi2GetInteger", i.get_integer(vrs, out)), j, _b => call!("fmi3GetInt32", j.get_int32(vrs, out)))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> R {
         both2!(self, i => call!("fmi2SetInteger", i.set_integer(vrs, values)), j, _b => call!("fmi3SetInt32", j.set_int32(vrs, values)))
     }
 
     /// Booleans cross the master as 0/1 integers, whatever the version.
-    #[inline]
+    #[inline(always)]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> R {
         both2!(self, i => call!("fmi2GetBoolean", i.get_boolean(vrs, out)), j, b => {
             b.clear();
@@ -130,7 +130,7 @@ impl Backend {
         })
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> R {
         both2!(self, i => call!("fmi2SetBoolean", i.set_boolean(vrs, values)), j, b => {
             b.clear();
@@ -177,7 +177,7 @@ impl Backend {
     /// integrator over a Model Exchange instance, which ends with the
     /// instance at `t + h` and its new states, so that outputs read next
     /// belong to `t + h`.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> R {
         match self {
             Backend::Cs2(i) => call!("fmi2DoStep", i.do_step(t, h, true)),

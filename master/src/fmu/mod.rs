@@ -345,37 +345,37 @@ impl Fmu {
         self.backend.exit_initialization().map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
         self.backend.get_real(vrs, out).map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
         self.backend.set_real(vrs, values).map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
         self.backend.get_integer(vrs, out).map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
         self.backend.set_integer(vrs, values).map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
         self.backend.get_boolean(vrs, out).map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
         self.backend.set_boolean(vrs, values).map_err(|e| self.fail("", e))
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<()> {
         match self.backend.do_step(t, h) {
             Ok(()) => Ok(()),
