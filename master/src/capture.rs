@@ -3,21 +3,24 @@
 //! be reported with the FMU's own reason, and prints warnings and errors to
 //! stderr. FMI 2.0 messages carry the instance name (the record's target);
 //! the crate's FMI 3.0 callback has no instance to name (its target is the
-//! category), so the latest error logged on the calling thread stands in:
-//! FMU calls are synchronous, on the thread that made them.
+//! category), so the latest error logged on the calling thread stands in.
+//! Both are kept per thread: FMU calls are synchronous, on the thread that
+//! made them, and a campaign's workers run instances of the same names.
 
 use std::collections::HashMap;
-use std::sync::Mutex;
+use std::cell::RefCell;
 
 struct Capture {
-    last_error: Mutex<HashMap<String, String>>,
     verbose: bool,
 }
 
 static CAPTURE: std::sync::OnceLock<Capture> = std::sync::OnceLock::new();
 
 thread_local! {
-    static LATEST: std::cell::RefCell<Option<String>> = const { std::cell::RefCell::new(None) };
+    /// The latest error of each instance (FMI 2.0: the record's target).
+    static BY_INSTANCE: RefCell<HashMap<String, String>> = RefCell::new(HashMap::new());
+    /// The latest error of any instance.
+    static LATEST: RefCell<Option<String>> = const { RefCell::new(None) };
 }
 
 impl log::Log for Capture {
@@ -31,7 +34,7 @@ impl log::Log for Capture {
         }
         let msg = record.args().to_string();
         if record.level() == log::Level::Error {
-            self.last_error.lock().unwrap().insert(record.target().to_string(), msg.clone());
+            BY_INSTANCE.with(|m| m.borrow_mut().insert(record.target().to_string(), msg.clone()));
             LATEST.with(|l| *l.borrow_mut() = Some(msg.clone()));
         }
         if record.level() <= log::Level::Warn || self.verbose {
@@ -44,15 +47,15 @@ impl log::Log for Capture {
 
 /// Install the logger (once per process; later calls are no-ops).
 pub fn install(verbose: bool) {
-    let cap = CAPTURE.get_or_init(|| Capture { last_error: Mutex::new(HashMap::new()), verbose });
+    let cap = CAPTURE.get_or_init(|| Capture { verbose });
     if log::set_logger(cap).is_ok() {
         log::set_max_level(if verbose { log::LevelFilter::Trace } else { log::LevelFilter::Warn });
     }
 }
 
-/// The latest error message an instance logged, taken (cleared).
+/// The latest error message an instance logged on this thread, taken (cleared).
 pub fn take_error(instance: &str) -> Option<String> {
-    CAPTURE.get()?.last_error.lock().unwrap().remove(instance)
+    BY_INSTANCE.with(|m| m.borrow_mut().remove(instance))
 }
 
 /// The latest error logged on this thread, taken (cleared): the reason of

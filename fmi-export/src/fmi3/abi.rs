@@ -163,23 +163,24 @@ pub unsafe fn simple_call<M: FmuModel>(c: Fmi3Instance, call: &'static str, f: f
     status_code(unsafe { ffi::simple_call::<M>(c, call, f) })
 }
 
-/// Scalars only: `nValues` must equal `nValueReferences`.
-fn scalars(nvr: size_t, n_values: size_t) -> CallResult {
-    if nvr == n_values {
-        Ok(())
-    } else {
-        Err(Fail::error(format!(
-            "nValues = {n_values} but nValueReferences = {nvr}: every variable is a scalar"
-        )))
-    }
+/// Scalars only: `nValues` must equal `nValueReferences`; otherwise the
+/// call is refused (and logged) with this status.
+///
+/// # Safety
+/// `c` as in [`with_instance`].
+unsafe fn refuse_arrays<M: FmuModel>(c: Fmi3Instance, call: &'static str, nvr: size_t, n_values: size_t) -> Option<Fmi3Status> {
+    (nvr != n_values).then(|| {
+        let why = format!("nValues = {n_values} but nValueReferences = {nvr}: every variable is a scalar");
+        // SAFETY: forwarded contract.
+        unsafe { with_instance::<M>(c, call, |_| Err(Fail::error(why))) }
+    })
 }
 
 /// # Safety
 /// As `fmi3GetFloat64`.
 pub unsafe fn get_float64<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *mut Fmi3Float64, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3GetFloat64", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3GetFloat64", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     status_code(unsafe { ffi::get_into::<M, f64>(c, "fmi3GetFloat64", vr, nvr, v, |i, vrs, out| i.get_real(vrs, out)) })
@@ -188,9 +189,8 @@ pub unsafe fn get_float64<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefe
 /// # Safety
 /// As `fmi3GetInt32`.
 pub unsafe fn get_int32<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *mut Fmi3Int32, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3GetInt32", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3GetInt32", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     status_code(unsafe { ffi::get_into::<M, i32>(c, "fmi3GetInt32", vr, nvr, v, |i, vrs, out| i.get_integer(vrs, out)) })
@@ -199,9 +199,8 @@ pub unsafe fn get_int32<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefere
 /// # Safety
 /// As `fmi3GetBoolean`.
 pub unsafe fn get_boolean<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *mut Fmi3Boolean, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3GetBoolean", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3GetBoolean", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     let s = unsafe {
@@ -220,9 +219,8 @@ pub unsafe fn get_boolean<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefe
 /// # Safety
 /// As `fmi3GetString`.
 pub unsafe fn get_string<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *mut Fmi3String, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3GetString", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3GetString", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     status_code(unsafe { ffi::get_strings::<M>(c, "fmi3GetString", vr, nvr, v) })
@@ -231,9 +229,8 @@ pub unsafe fn get_string<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefer
 /// # Safety
 /// As `fmi3SetFloat64`.
 pub unsafe fn set_float64<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *const Fmi3Float64, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3SetFloat64", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3SetFloat64", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     status_code(unsafe { ffi::set_from::<M, f64>(c, "fmi3SetFloat64", vr, nvr, v, |i, vrs, v| i.set_real(vrs, v)) })
@@ -242,9 +239,8 @@ pub unsafe fn set_float64<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefe
 /// # Safety
 /// As `fmi3SetInt32`.
 pub unsafe fn set_int32<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *const Fmi3Int32, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3SetInt32", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3SetInt32", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     status_code(unsafe { ffi::set_from::<M, i32>(c, "fmi3SetInt32", vr, nvr, v, |i, vrs, v| i.set_integer(vrs, v)) })
@@ -253,9 +249,8 @@ pub unsafe fn set_int32<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefere
 /// # Safety
 /// As `fmi3SetBoolean`.
 pub unsafe fn set_boolean<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *const Fmi3Boolean, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3SetBoolean", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3SetBoolean", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     let s = unsafe {
@@ -270,9 +265,8 @@ pub unsafe fn set_boolean<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueRefe
 /// # Safety
 /// As `fmi3SetString`.
 pub unsafe fn set_string<M: FmuModel>(c: Fmi3Instance, vr: *const Fmi3ValueReference, nvr: size_t, v: *const Fmi3String, nv: size_t) -> Fmi3Status {
-    if let Err(f) = scalars(nvr, nv) {
-        // SAFETY: forwarded contract.
-        return unsafe { with_instance::<M>(c, "fmi3SetString", |_| Err(f)) };
+    if let Some(refused) = unsafe { refuse_arrays::<M>(c, "fmi3SetString", nvr, nv) } {
+        return refused;
     }
     // SAFETY: forwarded contract.
     status_code(unsafe { ffi::set_strings::<M>(c, "fmi3SetString", vr, nvr, v) })
@@ -310,8 +304,13 @@ pub unsafe fn do_step<M: FmuModel>(
 ) -> Fmi3Status {
     let body = |inst: &mut Instance<M>| {
         inst.trace_call(|| format!("fmi3DoStep(t={t}, h={h})"));
+        // the out-arguments are checked before the step, so that a refused
+        // call has not stepped
+        if event_handling_needed.is_null() || terminate.is_null() || early_return.is_null() || last_successful_time.is_null() {
+            return Err(Fail::error("an out-argument (eventHandlingNeeded, terminateSimulation, earlyReturn, lastSuccessfulTime) is NULL"));
+        }
         let r = inst.do_step(t, h);
-        // SAFETY: NULL (refused) or writable, by this function's contract.
+        // SAFETY: non-NULL (checked above) and writable by this function's contract.
         unsafe {
             ffi::put(event_handling_needed, FMI3_FALSE, "eventHandlingNeeded")?;
             ffi::put(terminate, FMI3_FALSE, "terminateSimulation")?;

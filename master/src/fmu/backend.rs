@@ -83,8 +83,9 @@ pub enum Backend {
     Me3(Integrated<fmi::fmi3::instance::InstanceME>, Vec<bool>),
 }
 
-/// The same body for the FMI 2.0 pair and for the FMI 3.0 pair.
-macro_rules! both2 {
+/// One body for the two FMI 2.0 kinds (`$i`) and one for the two FMI 3.0
+/// kinds (`$j`, with the Boolean scratch `$b`).
+macro_rules! by_version {
     ($self:ident, $i:ident => $body2:expr, $j:ident, $b:ident => $body3:expr) => {
         match $self {
             Backend::Cs2($i) => $body2,
@@ -98,28 +99,28 @@ macro_rules! both2 {
 impl Backend {
     #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> R {
-        both2!(self, i => call!("fmi2GetReal", i.get_real(vrs, out)), j, _b => call!("fmi3GetFloat64", j.get_float64(vrs, out)))
+        by_version!(self, i => call!("fmi2GetReal", i.get_real(vrs, out)), j, _b => call!("fmi3GetFloat64", j.get_float64(vrs, out)))
     }
 
     #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> R {
-        both2!(self, i => call!("fmi2SetReal", i.set_real(vrs, values)), j, _b => call!("fmi3SetFloat64", j.set_float64(vrs, values)))
+        by_version!(self, i => call!("fmi2SetReal", i.set_real(vrs, values)), j, _b => call!("fmi3SetFloat64", j.set_float64(vrs, values)))
     }
 
     #[inline(always)]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> R {
-        both2!(self, i => call!("fmi2GetInteger", i.get_integer(vrs, out)), j, _b => call!("fmi3GetInt32", j.get_int32(vrs, out)))
+        by_version!(self, i => call!("fmi2GetInteger", i.get_integer(vrs, out)), j, _b => call!("fmi3GetInt32", j.get_int32(vrs, out)))
     }
 
     #[inline(always)]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> R {
-        both2!(self, i => call!("fmi2SetInteger", i.set_integer(vrs, values)), j, _b => call!("fmi3SetInt32", j.set_int32(vrs, values)))
+        by_version!(self, i => call!("fmi2SetInteger", i.set_integer(vrs, values)), j, _b => call!("fmi3SetInt32", j.set_int32(vrs, values)))
     }
 
     /// Booleans cross the master as 0/1 integers, whatever the version.
     #[inline(always)]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> R {
-        both2!(self, i => call!("fmi2GetBoolean", i.get_boolean(vrs, out)), j, b => {
+        by_version!(self, i => call!("fmi2GetBoolean", i.get_boolean(vrs, out)), j, b => {
             b.clear();
             b.resize(vrs.len(), false);
             call!("fmi3GetBoolean", j.get_boolean(vrs, b))?;
@@ -132,7 +133,7 @@ impl Backend {
 
     #[inline(always)]
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> R {
-        both2!(self, i => call!("fmi2SetBoolean", i.set_boolean(vrs, values)), j, b => {
+        by_version!(self, i => call!("fmi2SetBoolean", i.set_boolean(vrs, values)), j, b => {
             b.clear();
             b.extend(values.iter().map(|&v| v != 0));
             call!("fmi3SetBoolean", j.set_boolean(vrs, b))
@@ -140,12 +141,12 @@ impl Backend {
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> R {
-        both2!(self, i => call!("fmi2SetString", i.set_string(vrs, values)), j, _b => call!("fmi3SetString", j.set_string(vrs, values)))
+        by_version!(self, i => call!("fmi2SetString", i.set_string(vrs, values)), j, _b => call!("fmi3SetString", j.set_string(vrs, values)))
     }
 
     /// Set up the experiment and enter initialization mode.
     pub fn setup(&mut self, start: f64, stop: f64) -> R {
-        both2!(self, i => {
+        by_version!(self, i => {
             call!("fmi2SetupExperiment", i.setup_experiment(None, start, Some(stop)))?;
             call!("fmi2EnterInitializationMode", Common2::enter_initialization_mode(i))
         }, j, _b => call!("fmi3EnterInitializationMode", Common3::enter_initialization_mode(j, None, start, Some(stop))))
@@ -205,11 +206,11 @@ impl Backend {
     }
 
     pub fn reset(&mut self) -> R {
-        both2!(self, i => call!("fmi2Reset", Common2::reset(i)), j, _b => call!("fmi3Reset", Common3::reset(j)))
+        by_version!(self, i => call!("fmi2Reset", Common2::reset(i)), j, _b => call!("fmi3Reset", Common3::reset(j)))
     }
 
     pub fn terminate(&mut self) {
-        both2!(self, i => { let _ = Common2::terminate(i); }, j, _b => { let _ = Common3::terminate(j); })
+        by_version!(self, i => { let _ = Common2::terminate(i); }, j, _b => { let _ = Common3::terminate(j); })
     }
 }
 
