@@ -224,3 +224,50 @@ def test_fmi3_model_exchange_calling_sequence_by_hand(plant3_dir):
     assert "state `theta` = NaN is not finite" in log.messages()
     m.terminate()
     m.freeInstance()
+
+
+# (function, number of arguments after the instance) of every FMI 3.0
+# function the FMUs do not support: each must return fmi3Error and log why
+UNSUPPORTED = [("fmi3GetNumberOfVariableDependencies", 2), ("fmi3GetVariableDependencies", 6),
+               ("fmi3GetDirectionalDerivative", 8), ("fmi3GetAdjointDerivative", 8),
+               ("fmi3EnterConfigurationMode", 0), ("fmi3ExitConfigurationMode", 0),
+               ("fmi3GetIntervalDecimal", 4), ("fmi3GetIntervalFraction", 5), ("fmi3GetShiftDecimal", 3),
+               ("fmi3GetShiftFraction", 4), ("fmi3SetIntervalDecimal", 3), ("fmi3SetIntervalFraction", 4),
+               ("fmi3SetShiftDecimal", 3), ("fmi3SetShiftFraction", 4), ("fmi3EvaluateDiscreteStates", 0),
+               ("fmi3GetOutputDerivatives", 5), ("fmi3ActivateModelPartition", 2), ("fmi3EnterStepMode", 0)]
+ABSENT_TYPES = ["Float32", "Int8", "UInt8", "Int16", "UInt16", "UInt32", "Int64", "UInt64"]
+
+
+@pytest.mark.parametrize("stem", ["GannetPlant-fmi3", "MracAutopilot-fmi3"])
+def test_every_unsupported_fmi3_function_refuses_with_a_logged_reason(stem, tmp_path):
+    d = extract(str(require(DIST / f"{stem}.fmu")), str(tmp_path))
+    md = read_model_description(d)
+    ident = md.coSimulation.modelIdentifier
+    log = Log3()
+    s = FMU3Slave(guid=md.instantiationToken, unzipDirectory=d, modelIdentifier=ident, instanceName="u")
+    s.instantiate(logMessage=log.callback)
+    lib = ctypes.CDLL(f"{d}/binaries/x86_64-linux/{ident}.so")
+    inst = ctypes.c_void_p(s.component)
+    for name, n in UNSUPPORTED:
+        before = len(log.records)
+        f = getattr(lib, name)
+        status = f(inst, *([ctypes.c_void_p(None)] * n))
+        assert status == 3, f"{name}: status {status}"
+        assert len(log.records) == before + 1 and log.records[-1][2].startswith(name), (name, log.records[-1:])
+    vr = (ctypes.c_uint32 * 1)(1)
+    for t in ABSENT_TYPES:
+        for kind in ["Get", "Set"]:
+            f = getattr(lib, f"fmi3{kind}{t}")
+            assert f(inst, vr, ctypes.c_size_t(0), ctypes.c_void_p(None), ctypes.c_size_t(0)) == 0, "nothing asked, nothing to refuse"
+            assert f(inst, vr, ctypes.c_size_t(1), ctypes.c_void_p(None), ctypes.c_size_t(1)) == 3
+            assert f"no {t} variable has value reference 1" in log.records[-1][2]
+    for f in ["fmi3GetBinary", "fmi3SetBinary"]:
+        assert getattr(lib, f)(inst, vr, ctypes.c_size_t(1), None, None, ctypes.c_size_t(1)) == 3
+    for f in ["fmi3GetClock", "fmi3SetClock"]:
+        assert getattr(lib, f)(inst, vr, ctypes.c_size_t(1), None) == 3
+    # the instance still works after all that
+    s.enterInitializationMode(startTime=0.0)
+    s.exitInitializationMode()
+    s.doStep(0.0, 0.01)
+    s.terminate()
+    s.freeInstance()
