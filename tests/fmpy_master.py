@@ -1,5 +1,6 @@
-"""The paper mission on fmpy's FMU2Slave: the same algorithm as the Rust
-master, written out so that anyone can read it.
+"""The paper mission on fmpy's FMU2Slave (or FMU3Slave, for the FMI 3.0
+archives): the same algorithm as the Rust master, written out so that anyone
+can read it.
 
 At each communication point t_k = k·H:
   1. read the plant's outputs (η, ν) and set them as the autopilot's inputs,
@@ -8,6 +9,7 @@ At each communication point t_k = k·H:
   4. step both FMUs over [t_k, t_k + H].
 
     python tests/fmpy_master.py dist/GannetPlant.fmu dist/MracAutopilot.fmu out.csv
+    python tests/fmpy_master.py dist/GannetPlant-fmi3.fmu dist/MracAutopilot-fmi3.fmu out.csv
 """
 
 import csv
@@ -15,6 +17,7 @@ import sys
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
+from fmpy.fmi3 import FMU3Slave
 
 MEASUREMENTS = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
 COMMANDS = ["tau_X", "tau_Z", "tau_N"]
@@ -22,19 +25,42 @@ AUTOPILOT_OUT = ["tau_X", "tau_Z", "tau_N", "x_d", "y_d", "z_d", "psi_d",
                  "m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"]
 
 
+class Fmi3(FMU3Slave):
+    """FMU3Slave with the FMI 2.0 names the loop uses: the variables keep
+    their names and value references across the two standards."""
+
+    def getReal(self, vr):
+        return self.getFloat64(vr)
+
+    def setReal(self, vr, values):
+        self.setFloat64(vr, values)
+
+    def getInteger(self, vr):
+        return self.getInt32(vr)
+
+    def doStep(self, t, h):
+        return super().doStep(t, h)
+
+
 def open_fmu(path, name, parameters=None):
     md = read_model_description(path)
-    fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(path),
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
+    fmi3 = md.fmiVersion.startswith("3")
+    kind, token = (Fmi3, md.instantiationToken) if fmi3 else (FMU2Slave, md.guid)
+    fmu = kind(guid=token, unzipDirectory=extract(path),
+               modelIdentifier=md.coSimulation.modelIdentifier, instanceName=name)
     fmu.instantiate()
     vr = {v.name: v.valueReference for v in md.modelVariables}
+    if not fmi3:
+        fmu.setupExperiment(startTime=0.0, stopTime=1500.0)
     for key, value in (parameters or {}).items():
         if isinstance(value, str):
             fmu.setString([vr[key]], [value])
         else:
             fmu.setReal([vr[key]], [float(value)])
-    fmu.setupExperiment(startTime=0.0, stopTime=1500.0)
-    fmu.enterInitializationMode()
+    if fmi3:
+        fmu.enterInitializationMode(startTime=0.0, stopTime=1500.0)
+    else:
+        fmu.enterInitializationMode()
     fmu.exitInitializationMode()
     return fmu, vr
 

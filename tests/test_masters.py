@@ -23,9 +23,13 @@ def rust_trace(tmp_path_factory, plant_fmu, autopilot_fmu):
     return np.genfromtxt(out / "results.csv", delimiter=",", names=True)
 
 
-def test_fmpy_master_trace_equals_the_rust_masters(plant_fmu, autopilot_fmu, rust_trace, tmp_path):
+@pytest.mark.parametrize("suffix", ["", "-fmi3"])
+def test_fmpy_master_trace_equals_the_rust_masters(suffix, rust_trace, tmp_path):
+    """fmpy's FMU2Slave on the FMI 2.0 archives, FMU3Slave on the FMI 3.0
+    ones: both give the Rust master's FMI 2.0 trace."""
+    from conftest import DIST, require
     out = tmp_path / "fmpy.csv"
-    fmpy_master.main(str(plant_fmu), str(autopilot_fmu), str(out))
+    fmpy_master.main(str(require(DIST / f"GannetPlant{suffix}.fmu")), str(require(DIST / f"MracAutopilot{suffix}.fmu")), str(out))
     py = np.genfromtxt(out, delimiter=",", names=True)
     assert len(py) == len(rust_trace), (len(py), len(rust_trace))
     assert py["autopilotmission_complete"][-1] == 1
