@@ -16,15 +16,17 @@ pub struct Snapshot<M> {
 }
 
 impl<M: Serialize + serde::de::DeserializeOwned> Snapshot<M> {
-    /// JSON, with floats written and read back exactly (serde_json's
-    /// `float_roundtrip`), so a restored state reproduces a run bit for bit.
+    /// postcard's compact binary form: every double is stored as its eight
+    /// bytes, so a restored state reproduces a run bit for bit, and a state
+    /// that holds ±∞ or NaN (a model pushed past its range) round-trips too
+    /// (JSON writes those as `null` and cannot read them back).
     pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
-        serde_json::to_vec(self).map_err(|e| format!("cannot serialize the FMU state: {e}"))
+        postcard::to_stdvec(self).map_err(|e| format!("cannot serialize the FMU state: {e}"))
     }
 
     pub fn from_bytes(bytes: &[u8], guid: &str) -> Result<Self, String> {
-        let s: Self = serde_json::from_slice(bytes)
-            .map_err(|e| format!("serialized FMU state is not valid: {e}"))?;
+        let s: Self =
+            postcard::from_bytes(bytes).map_err(|e| format!("serialized FMU state is not valid: {e}"))?;
         if s.guid != guid {
             return Err(format!(
                 "serialized FMU state belongs to another FMU (GUID {}, expected {guid})",

@@ -271,10 +271,27 @@ fn snapshot_restores_and_serialization_round_trips_exactly() {
         }
         assert_eq!(first.iter().map(|x| x.to_bits()).collect::<Vec<_>>(), again.iter().map(|x| x.to_bits()).collect::<Vec<_>>());
     }
-    let mut tampered = String::from_utf8(bytes).unwrap();
-    tampered = tampered.replace(&model_description::guid::<Counter>(), "{00000000-0000-0000-0000-000000000000}");
-    assert!(i.deserialize_state(tampered.as_bytes()).is_err(), "a state of another FMU is refused");
+    let guid = model_description::guid::<Counter>();
+    let at = bytes.windows(guid.len()).position(|w| w == guid.as_bytes()).expect("the GUID is in the state");
+    let mut tampered = bytes.clone();
+    tampered[at..at + guid.len()].copy_from_slice(b"{00000000-0000-0000-0000-000000000000}");
+    assert!(i.deserialize_state(&tampered).is_err(), "a state of another FMU is refused");
     assert!(i.deserialize_state(b"garbage").is_err());
+    assert!(i.deserialize_state(&bytes[..bytes.len() / 2]).is_err(), "a truncated state is refused");
+}
+
+/// A model pushed past its range may hold ±∞ or NaN: its state still
+/// serializes and comes back bit for bit.
+#[test]
+fn states_holding_non_finite_values_round_trip() {
+    let (i, _) = initialized();
+    let mut snap = i.snapshot();
+    for (value, k) in [(f64::NAN, f64::INFINITY), (f64::NEG_INFINITY, -0.0)] {
+        snap.model.y = value;
+        snap.model.k = k;
+        let back = i.deserialize_state(&i.serialize_state(&snap).unwrap()).unwrap();
+        assert_eq!((back.model.y.to_bits(), back.model.k.to_bits()), (value.to_bits(), k.to_bits()));
+    }
 }
 
 #[test]
