@@ -5,6 +5,8 @@
 //! return fmi2Error and log a reason, no non-finite Real is ever read out,
 //! and a restored FMU state reproduces the run. Failing sequences shrink.
 
+mod support;
+
 use fmi_export::fmi2::abi;
 use fmi_export::fmi2::types::*;
 use fmi_export::FmuModel;
@@ -13,25 +15,12 @@ use fmu_plant::fmu::GannetPlantFmu;
 use model_description::{Access, Interface};
 use proptest::prelude::*;
 use std::ffi::{c_char, c_void, CString};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-static PANICS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Messages logged on this thread: the logger runs on the caller's
-    /// thread, so each test counts only its own FMU's messages.
-    static MESSAGES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-
-fn messages() -> usize {
-    MESSAGES.with(|m| m.get())
-}
 
 /// A non-variadic logger: it takes exactly the five fixed arguments, which
 /// is all our FMUs ever pass (messages carry no conversion specifiers).
 extern "C" fn count_logger(_env: *mut c_void, _name: *const c_char, _status: i32, category: *const c_char, _msg: *const c_char) {
     assert!(!category.is_null(), "NULL category");
-    MESSAGES.with(|m| m.set(m.get() + 1));
+    support::count_message();
 }
 
 fn callbacks() -> Fmi2CallbackFunctions {
@@ -111,7 +100,7 @@ fn run_sequence<M: FmuModel>(ops: &[Op]) -> Result<(), TestCaseError> {
     prop_assert!(!c.is_null());
     let mut states: Vec<Fmi2FmuState> = Vec::new();
     for op in ops {
-        let before = messages();
+        let before = support::messages();
         let mut illegal = false;
         // SAFETY (every call below): `c` is a live instance of `M`; arrays
         // have the lengths passed, or are NULL where the test says so.
@@ -179,24 +168,13 @@ fn run_sequence<M: FmuModel>(ops: &[Op]) -> Result<(), TestCaseError> {
             prop_assert_eq!(status, FMI2_ERROR, "{:?} is illegal", op);
         }
         if status >= FMI2_DISCARD {
-            prop_assert!(messages() > before, "{op:?}: status {status} without a logged reason");
+            prop_assert!(support::messages() > before, "{op:?}: status {status} without a logged reason");
         }
-        prop_assert_eq!(PANICS.load(Ordering::SeqCst), 0, "a panic in {:?}", op);
+        prop_assert_eq!(support::panics(), 0, "a panic in {:?}", op);
     }
     // SAFETY: `c` is live; freeing it frees the states it still holds.
     unsafe { abi::free_instance::<M>(c) };
     Ok(())
-}
-
-fn install_panic_counter() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        std::panic::set_hook(Box::new(|info| {
-            if !info.to_string().contains("Test failed") {
-                PANICS.fetch_add(1, Ordering::SeqCst);
-            }
-        }))
-    });
 }
 
 proptest! {
@@ -204,13 +182,13 @@ proptest! {
 
     #[test]
     fn plant_random_sequences(ops in prop::collection::vec(op(), 1..150)) {
-        install_panic_counter();
+        support::install_panic_counter();
         run_sequence::<GannetPlantFmu>(&ops)?;
     }
 
     #[test]
     fn autopilot_random_sequences(ops in prop::collection::vec(op(), 1..150)) {
-        install_panic_counter();
+        support::install_panic_counter();
         run_sequence::<MracAutopilotFmu>(&ops)?;
     }
 }

@@ -5,6 +5,8 @@
 //! fmi3Error and log a reason, no non-finite Float64 is read out, and the
 //! Model Exchange vectors keep their length rule.
 
+mod support;
+
 use fmi_export::fmi3::abi;
 use fmi_export::fmi3::types::*;
 use fmi_export::{FmuModel, Kind};
@@ -13,21 +15,10 @@ use fmu_plant::fmu::GannetPlantFmu;
 use model_description::{Access, Interface};
 use proptest::prelude::*;
 use std::ffi::{c_char, c_void, CString};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
-static PANICS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static MESSAGES: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
-}
-
-fn messages() -> usize {
-    MESSAGES.with(|m| m.get())
-}
 
 unsafe extern "C" fn count_logger(_env: *mut c_void, _status: Fmi3Status, category: *const c_char, message: *const c_char) {
     assert!(!category.is_null() && !message.is_null(), "NULL category or message");
-    MESSAGES.with(|m| m.set(m.get() + 1));
+    support::count_message();
 }
 
 #[derive(Debug, Clone)]
@@ -104,7 +95,7 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
     prop_assert!(!c.is_null());
     let mut states: Vec<Fmi3FmuState> = Vec::new();
     for op in ops {
-        let before = messages();
+        let before = support::messages();
         let mut illegal = false;
         // SAFETY (every call below): `c` is a live instance of `M`; arrays
         // have at least the lengths passed.
@@ -207,24 +198,13 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
             prop_assert_eq!(status, FMI3_ERROR, "{:?} is illegal", op);
         }
         if status >= FMI3_DISCARD {
-            prop_assert!(messages() > before, "{op:?}: status {status} without a logged reason");
+            prop_assert!(support::messages() > before, "{op:?}: status {status} without a logged reason");
         }
-        prop_assert_eq!(PANICS.load(Ordering::SeqCst), 0, "a panic in {:?}", op);
+        prop_assert_eq!(support::panics(), 0, "a panic in {:?}", op);
     }
     // SAFETY: `c` is live; freeing it frees the states it still holds.
     unsafe { abi::free_instance::<M>(c) };
     Ok(())
-}
-
-fn install_panic_counter() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        std::panic::set_hook(Box::new(|info| {
-            if !info.to_string().contains("Test failed") {
-                PANICS.fetch_add(1, Ordering::SeqCst);
-            }
-        }))
-    });
 }
 
 proptest! {
@@ -232,19 +212,19 @@ proptest! {
 
     #[test]
     fn plant_co_simulation_survives_random_fmi3_sequences(ops in prop::collection::vec(op(), 1..120)) {
-        install_panic_counter();
+        support::install_panic_counter();
         run_sequence::<GannetPlantFmu>(Kind::CoSimulation, &ops)?;
     }
 
     #[test]
     fn plant_model_exchange_survives_random_fmi3_sequences(ops in prop::collection::vec(op(), 1..120)) {
-        install_panic_counter();
+        support::install_panic_counter();
         run_sequence::<GannetPlantFmu>(Kind::ModelExchange, &ops)?;
     }
 
     #[test]
     fn autopilot_survives_random_fmi3_sequences(ops in prop::collection::vec(op(), 1..120)) {
-        install_panic_counter();
+        support::install_panic_counter();
         run_sequence::<MracAutopilotFmu>(Kind::CoSimulation, &ops)?;
     }
 }

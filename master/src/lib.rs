@@ -22,6 +22,7 @@ pub mod plots;
 pub mod record;
 pub mod schedule;
 pub mod simulate;
+mod source;
 pub mod summary;
 pub mod system;
 

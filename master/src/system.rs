@@ -4,6 +4,7 @@
 //! optional stop condition. Errors name the file, the line and the
 //! instance or variable at fault.
 
+use crate::source::Source;
 use crate::fmu::{Causality, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarInfo, VarType};
 use anyhow::{anyhow, Context, Result};
 use serde::Deserialize;
@@ -89,23 +90,6 @@ pub struct System {
     pub record: Vec<Port>,
 }
 
-/// Where a span of the source text is: `file:line`.
-struct Source<'a> {
-    path: &'a Path,
-    text: &'a str,
-}
-
-impl Source<'_> {
-    fn at(&self, span: std::ops::Range<usize>) -> String {
-        let line = self.text[..span.start.min(self.text.len())].matches('\n').count() + 1;
-        format!("{}:{line}", self.path.display())
-    }
-
-    fn err<T>(&self, span: std::ops::Range<usize>, msg: impl std::fmt::Display) -> Result<T> {
-        Err(anyhow!("{}: {msg}", self.at(span)))
-    }
-}
-
 fn value_for(var: &VarInfo, v: &toml::Value) -> Option<Value> {
     Some(match (var.ty, v) {
         (VarType::Real, toml::Value::Float(x)) => Value::Real(*x),
@@ -122,10 +106,7 @@ impl System {
     pub fn load(path: &Path) -> Result<System> {
         let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
         let src = Source { path, text: &text };
-        let doc: SystemToml = toml::from_str(&text).map_err(|e| {
-            let at = e.span().map(|s| src.at(s)).unwrap_or_else(|| path.display().to_string());
-            anyhow!("{at}: {}", e.message())
-        })?;
+        let doc: SystemToml = src.parse()?;
         let ex = &doc.experiment;
         if !(*ex.step.get_ref() > 0.0 && ex.step.get_ref().is_finite()) {
             return src.err(ex.step.span(), format!("step = {} must be > 0", ex.step.get_ref()));

@@ -26,6 +26,7 @@
 //! `values` are levels, not draws: the campaign crosses them with the random
 //! draws, so every level sees the same drawn plants (a paired comparison).
 
+use crate::source::Source;
 use anyhow::{anyhow, Context, Result};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -125,18 +126,6 @@ pub struct Campaign {
     pub polars: Vec<Polar>,
 }
 
-struct Source<'a> {
-    path: &'a Path,
-    text: &'a str,
-}
-
-impl Source<'_> {
-    fn at(&self, span: std::ops::Range<usize>) -> String {
-        let line = self.text[..span.start.min(self.text.len())].matches('\n').count() + 1;
-        format!("{}:{line}", self.path.display())
-    }
-}
-
 fn dist(src: &Source, d: &DistToml, span: std::ops::Range<usize>, allow_values: bool) -> Result<Dist> {
     let given = [d.uniform.is_some(), d.normal.is_some(), d.values.is_some()].iter().filter(|x| **x).count();
     if given != 1 {
@@ -178,10 +167,7 @@ impl Campaign {
     pub fn load(path: &Path) -> Result<Campaign> {
         let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
         let src = Source { path, text: &text };
-        let doc: FileToml = toml::from_str(&text).map_err(|e| {
-            let at = e.span().map(|s| src.at(s)).unwrap_or_else(|| path.display().to_string());
-            anyhow!("{at}: {}", e.message())
-        })?;
+        let doc: FileToml = src.parse()?;
         let c = &doc.campaign;
         let draws = *c.draws.get_ref();
         if draws < 1 {
