@@ -1,10 +1,11 @@
 //! GUID derivation and the FMI 2.0 table rules, on small test models.
 
-use model_description::{check_table, guid, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
+use model_description::{check_table, guid, ContinuousState, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 
 macro_rules! model {
     ($name:ident, $vars:expr) => {
         #[derive(Default)]
+        #[allow(dead_code)] // not every test model reads both fields
         struct $name {
             a: f64,
             b: f64,
@@ -54,6 +55,57 @@ model!(DepOnOutput, &[
     Variable::real_output("a", 1, None, "", |m: &DepOnOutput| m.a),
     Variable::real_output("b", 2, None, "", |m: &DepOnOutput| m.b).output_deps(Deps::On(&["a"])),
 ]);
+
+model!(TimeVr, &[
+    Variable::real_output("b", 0, Some("m"), "", |m: &TimeVr| m.b),
+]);
+model!(SharedVr, &[
+    Variable::real_output("b", 2, Some("m"), "", |m: &SharedVr| m.b),
+    Variable::integer_output("i", 2, "", |m: &SharedVr| m.b as i32),
+]);
+
+/// A model with one continuous state, `b`, for the Model Exchange parts.
+#[derive(Default)]
+struct WithState {
+    b: f64,
+}
+impl Interface for WithState {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "S",
+        model_identifier: "S",
+        description: "",
+        author: "",
+        version: "0",
+        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+    };
+    const VARIABLES: &'static [Variable<Self>] =
+        &[Variable::real_output("b", 2, Some("m"), "", |m: &WithState| m.b).output_deps(Deps::On(&[]))];
+    const STATES: &'static [ContinuousState] = &[ContinuousState::new("b", 3, 10.0)];
+}
+
+#[test]
+fn value_references_are_unique_across_types_and_0_is_times() {
+    let e = check_table::<TimeVr>().unwrap_err().to_string();
+    assert!(e.contains("`b`") && e.contains("FMI 3.0 `time`"), "{e}");
+    let e = check_table::<SharedVr>().unwrap_err().to_string();
+    assert!(e.contains("`i`") && e.contains("used twice"), "{e}");
+}
+
+#[test]
+fn a_state_brings_its_derivative_and_model_exchange_to_both_standards() {
+    check_table::<WithState>().unwrap();
+    let caps = model_description::fmi2::Capabilities { can_get_and_set_fmu_state: true, can_serialize_fmu_state: true };
+    let x2 = model_description::fmi2::model_description_xml::<WithState>(caps, "t").unwrap();
+    assert!(x2.contains("<ModelExchange modelIdentifier=\"S\""), "{x2}");
+    assert!(x2.contains(r#"name="der(b)" valueReference="3""#) && x2.contains(r#"unit="m/s" derivative="1""#), "{x2}");
+    assert!(x2.contains(r#"<Unknown index="1" dependencies="1"/>"#), "an output that is a state depends on itself: {x2}");
+    assert!(x2.contains("<Derivatives>") && x2.contains(r#"nominal="10.0""#), "{x2}");
+    let x3 = model_description::fmi3::model_description_xml::<WithState>(caps, "t").unwrap();
+    assert!(x3.contains(r#"<Float64 name="time" valueReference="0""#), "{x3}");
+    assert!(x3.contains(r#"<ContinuousStateDerivative valueReference="3"/>"#), "{x3}");
+    assert!(x3.contains(r#"derivative="2""#) && x3.contains(r#"<Float64Type name="LengthState" quantity="Length" unit="m" nominal="10.0"/>"#), "{x3}");
+    assert!(x3.contains(r#"instantiationToken=""#) && x3.contains(&guid::<WithState>()));
+}
 
 #[test]
 fn guid_changes_with_every_part_of_the_interface() {
