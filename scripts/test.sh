@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Every test: pack the FMUs, run the Rust suite (the master's tests load the
-# packed FMUs), then the FMUs in fmpy and the third-party validators.
+# Every test: install the tools if missing, pack dist/ (portable build), run
+# the Rust suite (the master's and packaging's tests read the packed files),
+# then the FMUs in fmpy, the third-party masters and validators, and on an
+# old Linux (Debian 11, glibc 2.31) made with debootstrap.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/venv.sh
-bash scripts/tools.sh
-cargo run --release --locked -q -p packaging
+bash scripts/setup.sh test
+cargo run --release --locked -q -p packaging >/dev/null
 cargo test --workspace --locked
 .venv/bin/pytest -q tests "$@"

@@ -27,7 +27,7 @@ INPUTS = {
 def fmi_sim():
     exe = shutil.which("fmi-sim")
     if exe is None:
-        pytest.fail("fmi-sim is not installed: `cargo install fmi-sim --version 0.7.0 --locked` (scripts/tools.sh does)")
+        pytest.fail("fmi-sim is not installed: `cargo install fmi-sim --version 0.7.0 --locked` (scripts/setup.sh test does)")
     return exe
 
 

@@ -37,7 +37,7 @@ def fmi3_functions():
     import re
     headers = glob.glob(str(pathlib.Path.home() / ".cargo/registry/src/*/fmi-sys-*/fmi-standard3/headers/fmi3FunctionTypes.h"))
     assert headers, "fmi-sys's FMI 3.0 headers are not in the cargo registry (cargo build fetches them)"
-    names = sorted(set(re.findall(r"typedef\s+\S+\s*\*?\s*(fmi3\w+)TYPE", pathlib.Path(headers[0]).read_text())))
+    names = sorted(set(re.findall(r"\b(fmi3\w+)TYPE\s*\(", pathlib.Path(headers[0]).read_text())))
     assert len(names) > 70, names
     return names
 
@@ -86,8 +86,10 @@ def test_archive_is_self_contained_and_exports_every_function(fmu, tmp_path):
     assert [f for f in functions if not hasattr(lib, f)] == []
     needed = subprocess.run(["readelf", "-d", str(so)], capture_output=True, text=True, check=True).stdout
     libs = {line.split("[")[1].split("]")[0] for line in needed.splitlines() if "(NEEDED)" in line}
-    assert libs <= {"libc.so.6", "libm.so.6", "libgcc_s.so.1", "ld-linux-x86-64.so.2",
-                    "libpthread.so.0", "libdl.so.2"}, libs
+    # glibc's parts and the loader only (manylinux2014; no libgcc_s): the
+    # glibc symbol versions are checked in packaging/tests/portable.rs
+    assert libs <= {"libc.so.6", "libm.so.6", "ld-linux-x86-64.so.2",
+                    "libpthread.so.0", "libdl.so.2", "librt.so.1"}, libs
 
 
 def test_documentation_lists_every_variable(fmu):

@@ -79,7 +79,7 @@ impl Autopilot {
             events.push(e);
         }
         let r = guidance.reference(t, &pos);
-        let (c, s) = (psi.cos(), psi.sin());
+        let (s, c) = libm::sincos(psi);
         let along = |v: &Vector3| c * v.x + s * v.y;
         let limit = self.config.actuator_limits;
         let surge = self.surge.command(

@@ -48,7 +48,7 @@ impl Segment {
         let d = to - from;
         let horizontal = (d.x * d.x + d.y * d.y).sqrt();
         let (track, delta) = if horizontal > MIN_HORIZONTAL_LEG {
-            let chi = d.y.atan2(d.x);
+            let chi = libm::atan2(d.y, d.x);
             (Some([d.x / horizontal, d.y / horizontal]), wrap(chi - psi0))
         } else {
             (None, 0.0)
@@ -97,7 +97,7 @@ impl Segment {
         let length = self.translate.length;
         let dir = if length > 0.0 { (self.to - self.from) / length } else { Vector3::zeros() };
         let psi = match self.track {
-            Some(_) => self.course + (-self.cross_track(pos)).atan2(lookahead),
+            Some(_) => self.course + libm::atan2(-self.cross_track(pos), lookahead),
             None => self.course,
         };
         Reference {

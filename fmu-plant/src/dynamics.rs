@@ -24,8 +24,8 @@ pub fn damping(p: &PlantParams, nu_r: &Vector6) -> Vector6 {
 /// (Fossen's restoring vector; Appendix A's printed signs disagree with one
 /// another, see paper-model.md). No restoring moments.
 pub fn restoring(p: &PlantParams, eta: &Vector6) -> Vector6 {
-    let (sf, cf) = eta[3].sin_cos();
-    let (st, ct) = eta[4].sin_cos();
+    let (sf, cf) = libm::sincos(eta[3]);
+    let (st, ct) = libm::sincos(eta[4]);
     let wb = p.w_minus_b;
     Vector6::new(wb * st, -wb * ct * sf, -wb * ct * cf, 0.0, 0.0, 0.0)
 }

@@ -10,14 +10,14 @@ pub const MIN_COS_PITCH: f64 = 1e-6;
 
 /// Is θ inside the range where T(Θ) is defined?
 pub fn pitch_ok(theta: f64) -> bool {
-    theta.cos() >= MIN_COS_PITCH
+    libm::cos(theta) >= MIN_COS_PITCH
 }
 
 /// R(Θ): body-fixed linear velocity to NED, zyx convention.
 pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (sp, cp) = psi.sin_cos();
+    let (sf, cf) = libm::sincos(phi);
+    let (st, ct) = libm::sincos(theta);
+    let (sp, cp) = libm::sincos(psi);
     Matrix3::new(
         cp * ct, -sp * cf + cp * st * sf, sp * sf + cp * cf * st,
         sp * ct, cp * cf + sf * st * sp, -cp * sf + st * sp * cf,
@@ -27,8 +27,8 @@ pub fn rotation(phi: f64, theta: f64, psi: f64) -> Matrix3<f64> {
 
 /// T(Θ): body angular rates to Euler angle rates; `None` at θ = ±90°.
 pub fn angle_rates_matrix(phi: f64, theta: f64) -> Option<Matrix3<f64>> {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
+    let (sf, cf) = libm::sincos(phi);
+    let (st, ct) = libm::sincos(theta);
     if ct < MIN_COS_PITCH {
         return None;
     }

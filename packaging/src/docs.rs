@@ -12,11 +12,12 @@ fn model_text(model_identifier: &str) -> &'static str {
     }
 }
 
-fn escape(s: &str) -> String {
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
 
-pub fn page<M: Interface>() -> String {
+/// The page; `binaries` is the HTML list of the archive's binaries.
+pub fn page<M: Interface>(binaries: &str) -> String {
     let info = M::INFO;
     let start = M::default();
     let mut rows = String::new();
@@ -77,6 +78,9 @@ code,pre{{background:#f4f4f4}}</style></head><body>
 <p>GUID (FMI 3.0: instantiation token) <code>{guid}</code>. {interfaces}, in FMI 2.0
 (<code>{name}.fmu</code>) and FMI 3.0 (<code>{name}-fmi3.fmu</code>), one binary for both;
 FMU state get/set and serialization supported.</p>
+<h2>Binaries</h2>
+<p>Read from each binary's own headers when it was packed.</p>
+{binaries}
 </body></html>
 "#,
         name = escape(info.model_name),
@@ -86,5 +90,6 @@ FMU state get/set and serialization supported.</p>
         rows = rows,
         guid = model_description::guid::<M>(),
         interfaces = interfaces,
+        binaries = binaries,
     )
 }

@@ -1,8 +1,13 @@
 //! Packing FMUs: build the `cdylib`, generate `modelDescription.xml` and the
 //! documentation page from the variable table, zip them.
 
+pub mod binaries;
+pub mod build;
 mod docs;
+pub mod merge;
 pub mod system_files;
+
+pub use build::Build;
 
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
@@ -10,14 +15,14 @@ use model_description::{fmi2, fmi3, Interface};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 /// One FMU to pack: its model type and the cargo package of its `cdylib`.
 pub struct FmuTarget {
     pub package: &'static str,
     pub model_description: fn() -> Result<String, String>,
     pub model_description_fmi3: fn() -> Result<String, String>,
-    pub documentation: fn() -> String,
+    /// The page, given the HTML list of the archive's binaries.
+    pub documentation: fn(&str) -> String,
     pub model_identifier: &'static str,
     pub ports: fn() -> Vec<system_files::Port>,
 }
@@ -65,27 +70,154 @@ pub struct Written {
     pub entries: Vec<String>,
 }
 
-/// Build the shared libraries in release, then pack each FMU into `out`.
-pub fn build_all(out: &Path) -> Result<Vec<Written>, String> {
+/// How to pack: which build, and binaries of other platforms to merge.
+#[derive(Debug, Clone)]
+pub struct Options {
+    pub build: Build,
+    pub merge: Option<PathBuf>,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { build: Build::Portable, merge: None }
+    }
+}
+
+/// The package of the master binary, and the name it gets in `dist/`.
+const MASTER_PACKAGE: &str = "master";
+pub const MASTER_BINARY: &str = "gannet-master";
+
+/// One binary of an archive: its platform folder and bytes.
+struct Binary<'a> {
+    platform: &'static binaries::Platform,
+    bytes: &'a [u8],
+    summary: String,
+}
+
+/// Build the shared libraries and the master, then pack each FMU into
+/// `out`, with the master binary and the system files beside them.
+pub fn build_all(out: &Path, options: &Options) -> Result<Vec<Written>, String> {
     let targets = targets();
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(workspace_root()).args(["build", "--release", "--locked"]);
-    for t in &targets {
-        cmd.args(["-p", t.package]);
-    }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("cargo build of the FMU libraries failed ({status})"));
-    }
+    let mut packages: Vec<&str> = targets.iter().map(|t| t.package).collect();
+    packages.push(MASTER_PACKAGE);
+    let lib_dir = build::build(options.build, &packages, &workspace_root(), &target_dir()).map_err(|e| e.to_string())?;
+    pack_all(&lib_dir, out, options)
+}
+
+/// Pack `out` from the built `lib<Model>.so` and `gannet-master` in `lib_dir`.
+pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Written>, String> {
+    let targets = targets();
     fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let lib_dir = target_dir().join("release");
-    let mut written = Vec::new();
+    // Our own Linux binaries, checked like any other.
+    let mut local = Vec::new();
     for t in &targets {
-        written.push(pack(t, &lib_dir, out, Standard::Fmi2)?);
-        written.push(pack(t, &lib_dir, out, Standard::Fmi3)?);
+        let lib = lib_dir.join(format!("lib{}.so", t.model_identifier));
+        let bytes = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
+        let info = binaries::inspect(&bytes).map_err(|e| format!("{}: {e}", lib.display()))?;
+        for standard in [Standard::Fmi2, Standard::Fmi3] {
+            let platform = binaries::platform(standard.platform_dir()).expect("our folders are in the table");
+            let own = binaries::fmi_functions(&info, standard);
+            check_local(&info, platform, &own, options.build).map_err(|e| format!("{}: {e}", lib.display()))?;
+        }
+        local.push((t.model_identifier, bytes, info));
     }
+    let required = |model: &str, standard| {
+        local.iter().find(|l| l.0 == model).map(|l| binaries::fmi_functions(&l.2, standard)).unwrap_or_default()
+    };
+    let models: Vec<&str> = targets.iter().map(|t| t.model_identifier).collect();
+    let foreign = match &options.merge {
+        Some(dir) => merge::collect(dir, &models, &[Standard::Fmi2.platform_dir(), Standard::Fmi3.platform_dir()], required)
+            .map_err(|e| e.to_string())?,
+        None => Vec::new(),
+    };
+    let mut written = Vec::new();
+    for (t, (_, bytes, info)) in targets.iter().zip(&local) {
+        for standard in [Standard::Fmi2, Standard::Fmi3] {
+            let mut bins = vec![Binary {
+                platform: binaries::platform(standard.platform_dir()).expect("our folders are in the table"),
+                bytes,
+                summary: format!("{}; {}", info.summary(), options.build.description()),
+            }];
+            for f in foreign.iter().filter(|f| f.model == t.model_identifier && f.platform.standard == standard) {
+                bins.push(Binary { platform: f.platform, bytes: &f.bytes, summary: format!("{}; merged", f.info.summary()) });
+            }
+            written.push(pack(t, &bins, out, standard)?);
+        }
+    }
+    written.push(copy_master(lib_dir, out, options.build)?);
     written.extend(mission_files(&targets, &workspace_root().join("missions/paper.toml"), out)?);
+    written.extend(dist_system_files(&workspace_root().join("missions"), out)?);
+    Ok(written)
+}
+
+/// Our own binary: the right format and its own functions always; the glibc
+/// floor only for the portable build (a native build is for this machine).
+fn check_local(
+    info: &binaries::BinaryInfo,
+    platform: &binaries::Platform,
+    own: &std::collections::BTreeSet<String>,
+    build: Build,
+) -> Result<(), binaries::BinaryError> {
+    match (build, info.check(platform, own)) {
+        (Build::Native, Err(binaries::BinaryError::GlibcTooNew { .. } | binaries::BinaryError::ExtraLibraries(_))) => Ok(()),
+        (_, r) => r,
+    }
+}
+
+/// `out/gannet-master`, built like the FMUs, so that `dist/` alone runs the
+/// system files beside it.
+fn copy_master(lib_dir: &Path, out: &Path, build: Build) -> Result<Written, String> {
+    let from = lib_dir.join(MASTER_BINARY);
+    let bytes = fs::read(&from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
+    let info = binaries::inspect(&bytes).map_err(|e| format!("{}: {e}", from.display()))?;
+    if build == Build::Portable {
+        check_local(&info, binaries::platform("linux64").expect("in the table"), &Default::default(), build)
+            .map_err(|e| format!("{}: {e}", from.display()))?;
+    }
+    let to = out.join(MASTER_BINARY);
+    let tmp = to.with_extension("part");
+    fs::write(&tmp, &bytes).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    use std::os::unix::fs::PermissionsExt;
+    fs::set_permissions(&tmp, fs::Permissions::from_mode(0o755)).map_err(|e| format!("chmod {}: {e}", tmp.display()))?;
+    fs::rename(&tmp, &to).map_err(|e| format!("cannot move {} into place: {e}", to.display()))?;
+    Ok(Written { path: to, bytes: bytes.len() as u64, entries: vec![info.summary()] })
+}
+
+/// The system files of `missions/` whose FMUs are all in `out`, rewritten
+/// to sit beside them (`fmu = "GannetPlant.fmu"`), for `out/gannet-master run`.
+pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, String> {
+    let mut files: Vec<PathBuf> = fs::read_dir(missions)
+        .map_err(|e| format!("cannot read {}: {e}", missions.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    let mut written = Vec::new();
+    for file in files {
+        let text = fs::read_to_string(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+        let mut doc: toml::Table = text.parse().map_err(|e| format!("{}: {e}", file.display()))?;
+        let mut all_here = true;
+        for (_, inst) in doc.get_mut("instances").and_then(|v| v.as_table_mut()).into_iter().flatten() {
+            let Some(fmu) = inst.get_mut("fmu") else { continue };
+            let name = fmu.as_str().and_then(|s| Path::new(s).file_name()).map(|f| f.to_string_lossy().into_owned());
+            match name {
+                Some(name) if out.join(&name).exists() => *fmu = toml::Value::String(name),
+                _ => all_here = false,
+            }
+        }
+        if !all_here {
+            continue;
+        }
+        let name = file.file_name().expect("a file").to_string_lossy().into_owned();
+        let body = toml::to_string(&doc).map_err(|e| format!("{}: {e}", file.display()))?;
+        let header = format!(
+            "# Written by packaging from missions/{name}, with the FMU paths relative\n\
+             # to this folder: `./gannet-master run {name}` runs it here.\n\n"
+        );
+        let to = out.join(&name);
+        fs::write(&to, format!("{header}{body}")).map_err(|e| format!("cannot write {}: {e}", to.display()))?;
+        written.push(Written { path: to, bytes: (header.len() + body.len()) as u64, entries: Vec::new() });
+    }
     Ok(written)
 }
 
@@ -133,23 +265,33 @@ impl Standard {
             Standard::Fmi3 => "x86_64-linux",
         }
     }
+
+    /// Every function of the standard's C API starts with it.
+    pub fn function_prefix(self) -> &'static str {
+        match self {
+            Standard::Fmi2 => "fmi2",
+            Standard::Fmi3 => "fmi3",
+        }
+    }
 }
 
-/// Write `<out>/<modelIdentifier>.fmu` (or `-fmi3.fmu`) from a built
-/// library. The same library serves both standards: it exports the FMI 2.0
-/// and the FMI 3.0 functions, whose names do not overlap.
-pub fn pack(t: &FmuTarget, lib_dir: &Path, out: &Path, standard: Standard) -> Result<Written, String> {
-    let lib = lib_dir.join(format!("lib{}.so", t.model_identifier));
-    let binary = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
+/// Write `<out>/<modelIdentifier>.fmu` (or `-fmi3.fmu`) from its
+/// binaries. The same Linux library serves both standards: it exports the
+/// FMI 2.0 and the FMI 3.0 functions, whose names do not overlap.
+fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard) -> Result<Written, String> {
     let xml = match standard {
         Standard::Fmi2 => (t.model_description)()?,
         Standard::Fmi3 => (t.model_description_fmi3)()?,
     };
-    let files: Vec<(String, Vec<u8>)> = vec![
-        ("modelDescription.xml".into(), xml.into_bytes()),
-        (format!("binaries/{}/{}.so", standard.platform_dir(), t.model_identifier), binary),
-        ("documentation/index.html".into(), (t.documentation)().into_bytes()),
-    ];
+    let mut list = String::from("<ul>\n");
+    let mut files: Vec<(String, Vec<u8>)> = vec![("modelDescription.xml".into(), xml.into_bytes())];
+    for b in bins {
+        let name = format!("binaries/{}/{}.{}", b.platform.folder, t.model_identifier, b.platform.extension);
+        list.push_str(&format!("<li><code>{name}</code>: {}</li>\n", docs::escape(&b.summary)));
+        files.push((name, b.bytes.to_vec()));
+    }
+    list.push_str("</ul>");
+    files.push(("documentation/index.html".into(), (t.documentation)(&list).into_bytes()));
     write_zip(&out.join(standard.file_name(t.model_identifier)), &files)
 }
 
