@@ -19,10 +19,20 @@ from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmpy.fmi3 import FMU3Slave
 
-MEASUREMENTS = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
-COMMANDS = ["tau_X", "tau_Z", "tau_N"]
-AUTOPILOT_OUT = ["tau_X", "tau_Z", "tau_N", "x_d", "y_d", "z_d", "psi_d",
-                 "m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"]
+
+def reals(md, causality):
+    return [v.name for v in md.modelVariables if v.causality == causality and v.type in ("Real", "Float64")]
+
+
+def wiring(plant_path, autopilot_path):
+    """Connect by name, as the Rust master's `connect_by_name`: each Real
+    output of one FMU feeds the input of the same name of the other.
+    Returns (measurements: plant -> autopilot, commands: autopilot -> plant,
+    every Real output of the autopilot), names from the model descriptions."""
+    plant, autopilot = read_model_description(plant_path), read_model_description(autopilot_path)
+    measurements = [n for n in reals(plant, "output") if n in reals(autopilot, "input")]
+    commands = [n for n in reals(autopilot, "output") if n in reals(plant, "input")]
+    return measurements, commands, reals(autopilot, "output")
 
 
 class Fmi3(FMU3Slave):
@@ -71,11 +81,12 @@ def run(plant_path, autopilot_path, step=0.01, stop_time=1500.0, plant_parameter
     Returns (completed, end time)."""
     plant, pvr = open_fmu(plant_path, "plant", plant_parameters)
     autopilot, avr = open_fmu(autopilot_path, "autopilot", autopilot_parameters)
-    meas_out = [pvr[n] for n in MEASUREMENTS]
-    meas_in = [avr[n] for n in MEASUREMENTS]
-    cmd_out = [avr[n] for n in COMMANDS]
-    cmd_in = [pvr[n] for n in COMMANDS]
-    ap_out = [avr[n] for n in AUTOPILOT_OUT]
+    measurements, commands, autopilot_out = wiring(plant_path, autopilot_path)
+    meas_out = [pvr[n] for n in measurements]
+    meas_in = [avr[n] for n in measurements]
+    cmd_out = [avr[n] for n in commands]
+    cmd_in = [pvr[n] for n in commands]
+    ap_out = [avr[n] for n in autopilot_out]
     n_max = round(stop_time / step)
     try:
         for k in range(n_max + 1):
@@ -98,9 +109,10 @@ def run(plant_path, autopilot_path, step=0.01, stop_time=1500.0, plant_parameter
 
 
 def main(plant_path, autopilot_path, out_path):
+    measurements, _, autopilot_out = wiring(plant_path, autopilot_path)
     with open(out_path, "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["time"] + [f"plant.{n}" for n in MEASUREMENTS] + [f"autopilot.{n}" for n in AUTOPILOT_OUT]
+        w.writerow(["time"] + [f"plant.{n}" for n in measurements] + [f"autopilot.{n}" for n in autopilot_out]
                    + ["autopilot.waypoint_index", "autopilot.mission_complete"])
         done, t = run(plant_path, autopilot_path,
                       record=lambda t, p, a, i, d: w.writerow([repr(t)] + [repr(x) for x in p + a] + [i, int(d)]))

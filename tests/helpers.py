@@ -1,6 +1,7 @@
 """Helpers over fmpy for the tests: a recording logger, a slave with names."""
 
 import ctypes
+import functools
 import pathlib
 import subprocess
 
@@ -77,6 +78,23 @@ class Slave:
     def free(self):
         self.fmu.terminate()
         self.fmu.freeInstance()
+
+
+@functools.lru_cache(maxsize=None)
+def real_names(fmu, causality):
+    """The Real (Float64) variables of an FMU with this causality, in the
+    order of its model description: the names come from the FMU, never
+    re-typed in a test."""
+    md = read_model_description(str(fmu))
+    return tuple(v.name for v in md.modelVariables if v.causality == causality and v.type in ("Real", "Float64"))
+
+
+@functools.lru_cache(maxsize=None)
+def state_names(fmu):
+    """The continuous states of a Model Exchange FMU, in the order of its
+    `Derivatives` (the order of the state vector)."""
+    md = read_model_description(str(fmu))
+    return tuple(d.variable.derivative.name for d in md.derivatives)
 
 
 def run_cargo_example(package, example, *args) -> str:

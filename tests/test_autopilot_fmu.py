@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from helpers import Slave, status_of
+from conftest import AUTOPILOT_FMU
+from helpers import Slave, real_names, status_of
 
 PAPER_WAYPOINTS = [(0, 0, 5), (0, 0, 10), (50, 0, 10), (80, 30, 10), (80, 80, 10), (30, 80, 10),
                    (10, 50, 10), (10, -10, 10), (10, 10, 15)]
-MEASUREMENTS = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
 
 
 class Vehicle:
@@ -45,7 +45,7 @@ class Loop:
 
     def __init__(self, ap):
         self.ap, self.vehicle = ap, Vehicle()
-        self.meas_vrs = [ap.vr[n] for n in MEASUREMENTS]
+        self.meas_vrs = [ap.vr[n] for n in real_names(AUTOPILOT_FMU, "input")]
         self.tau_vrs = [ap.vr[n] for n in ("tau_X", "tau_Z", "tau_N")]
         self.k = 0
 

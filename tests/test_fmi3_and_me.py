@@ -9,9 +9,9 @@ import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi3 import FMU3Model, FMU3Slave, fmi3LogMessageCallback
 
-from conftest import DIST, require
+from conftest import DIST, PLANT_FMU, require
+from helpers import state_names
 
-STATES = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
 
 
 def step_table():
@@ -26,14 +26,14 @@ def step_table():
 
 def simulate(fmu, kind, **kw):
     return simulate_fmu(str(require(DIST / fmu)), fmi_type=kind, stop_time=40.0, output_interval=0.01,
-                        input=step_table(), output=STATES, **kw)
+                        input=step_table(), output=list(state_names(PLANT_FMU)), **kw)
 
 
 def test_fmi3_co_simulation_plant_equals_fmi2():
     a = simulate("GannetPlant.fmu", "CoSimulation")
     b = simulate("GannetPlant-fmi3.fmu", "CoSimulation")
     assert len(a) == len(b) == 4001
-    for n in STATES:
+    for n in list(state_names(PLANT_FMU)):
         assert np.array_equal(a[n], b[n]), n
     assert np.ptp(a["x"]) > 5.0 and np.ptp(a["theta"]) > 0.01, "the run moves, pitch included"
 
@@ -54,7 +54,7 @@ def me_on_cs_grid(me, cs):
     """ME results at the CS times: drop the left-limit rows fmpy writes at
     time events (a repeated time keeps its last row), then interpolate."""
     keep = np.append(np.diff(me["time"]) > 0, True)
-    return {n: np.interp(cs["time"], me["time"][keep], me[n][keep]) for n in STATES}
+    return {n: np.interp(cs["time"], me["time"][keep], me[n][keep]) for n in list(state_names(PLANT_FMU))}
 
 
 @pytest.mark.parametrize("fmu", ["GannetPlant.fmu", "GannetPlant-fmi3.fmu"])
@@ -67,7 +67,7 @@ def test_model_exchange_with_cvode_matches_co_simulation(fmu):
         me = simulate(fmu, "ModelExchange", solver="CVode", relative_tolerance=rtol)
         assert me["time"][-1] == pytest.approx(40.0)
         me_at = me_on_cs_grid(me, cs)
-        worst[rtol] = max(float(np.max(np.abs(me_at[n] - cs[n]))) for n in STATES)
+        worst[rtol] = max(float(np.max(np.abs(me_at[n] - cs[n]))) for n in list(state_names(PLANT_FMU)))
     print(fmu, "ME (CVode) vs CS (RK4 at 0.01 s), largest difference by rtol:", worst)
     assert worst[1e-6] < 1e-3
     assert worst[1e-10] < 1e-6
@@ -78,7 +78,7 @@ def test_model_exchange_in_fmpy_is_the_same_in_both_standards():
     a = simulate("GannetPlant.fmu", "ModelExchange", solver="CVode", relative_tolerance=1e-10)
     b = simulate("GannetPlant-fmi3.fmu", "ModelExchange", solver="CVode", relative_tolerance=1e-10)
     assert len(a) == len(b)
-    for n in STATES:
+    for n in list(state_names(PLANT_FMU)):
         assert np.max(np.abs(a[n] - b[n])) < 1e-9, n
 
 
@@ -121,7 +121,7 @@ def test_fmi3_state_serialized_and_restored_reproduces_the_run(plant3_dir):
     for _ in range(300):
         s.doStep(t, 0.01)
         t += 0.01
-        first.append(s.getFloat64([vr[n] for n in STATES]))
+        first.append(s.getFloat64([vr[n] for n in list(state_names(PLANT_FMU))]))
     state = s.deserializeFMUState(blob)
     s.setFMUState(state)
     assert s.getFloat64([0])[0] == pytest.approx(5.0), "time (value reference 0) is restored too"
@@ -130,7 +130,7 @@ def test_fmi3_state_serialized_and_restored_reproduces_the_run(plant3_dir):
     for _ in range(300):
         s.doStep(t, 0.01)
         t += 0.01
-        again.append(s.getFloat64([vr[n] for n in STATES]))
+        again.append(s.getFloat64([vr[n] for n in list(state_names(PLANT_FMU))]))
     assert first == again
     assert s.getFloat64([vr["der(x)"]])[0] == pytest.approx(first[-1][6] * np.cos(first[-1][5]) - first[-1][7] * np.sin(first[-1][5]), abs=1e-9)
     s.freeFMUState(state)

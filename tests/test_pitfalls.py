@@ -1,6 +1,6 @@
-"""The pitfall list of shared/docs/fmi-notes.md ("Pitfalls that break FMUs in
-real masters"): one test per item, named after it, for each FMU (FMI 2.0 is
-the version the project ships)."""
+"""The ten pitfalls that break FMUs in real masters (listed in
+docs/reliability.md, "The pitfall list"): one test per item, named after it,
+for each FMU's FMI 2.0 archive."""
 
 import ctypes
 import math

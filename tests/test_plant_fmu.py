@@ -9,16 +9,16 @@ import pytest
 from fmpy import simulate_fmu
 from fmpy.fmi2 import FMU2Slave
 
-from helpers import Log, Slave, run_cargo_example, status_of
+from conftest import PLANT_FMU
+from helpers import Log, Slave, real_names, run_cargo_example, status_of
 
-OUTPUTS = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
 
 # ---- simulation against the Rust model --------------------------------------
 
 def input_table():
     """Piecewise-constant commands and current, changing at communication points
     (fmpy applies the right-hand value there, as the Rust runner does)."""
-    names = ["tau_X", "tau_Y", "tau_Z", "tau_K", "tau_M", "tau_N", "current_N", "current_E", "current_D"]
+    names = list(real_names(PLANT_FMU, "input"))
     segments = [  # (from time, values)
         (0.0, [10.0, 0.0, 3.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0]),
         (20.0, [25.0, 1.0, 6.0, 0.02, 0.3, -1.0, 0.1, -0.05, 0.0]),
@@ -36,7 +36,7 @@ def test_simulate_fmu_gives_the_rust_models_trajectory(plant_fmu, tmp_path):
     names, rows = input_table()
     table = np.array(rows, dtype=[("time", float)] + [(n, float) for n in names])
     result = simulate_fmu(str(plant_fmu), stop_time=100.0, output_interval=0.01, input=table,
-                          output=OUTPUTS)
+                          output=list(real_names(PLANT_FMU, "output")))
     csv = tmp_path / "input.csv"
     # every other row: the start of each segment holds from its time on
     csv.write_text("time," + ",".join(names) + "\n"
@@ -45,7 +45,7 @@ def test_simulate_fmu_gives_the_rust_models_trajectory(plant_fmu, tmp_path):
                         delimiter=",", names=True)
     assert len(result) == len(ref) == 10001
     np.testing.assert_allclose(result["time"], ref["time"], rtol=0, atol=1e-9)
-    for name in OUTPUTS:
+    for name in list(real_names(PLANT_FMU, "output")):
         diff = np.max(np.abs(result[name] - ref[name]))
         # not bit-equal only because fmpy's interpolation (1-w)a + wb can give
         # an input one ULP off the table value
@@ -63,7 +63,7 @@ def drive(slave, t_end, h=0.01):
         slave.set(tau_X=10 + 5 * math.sin(0.1 * t), tau_Z=2 * math.cos(0.05 * t), tau_N=0.3 * math.sin(0.2 * t),
                   tau_M=0.05 * math.sin(0.3 * t))
         slave.step(h)
-        trace.append(slave.get(*OUTPUTS))
+        trace.append(slave.get(*list(real_names(PLANT_FMU, "output"))))
     return np.array(trace)
 
 

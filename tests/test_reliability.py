@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 import fuzz_calls
-from conftest import DIST, require
-from helpers import ROOT, Slave, status_of
+from conftest import AUTOPILOT_FMU, DIST, PLANT_FMU, require
+from helpers import ROOT, Slave, real_names, status_of
 
 FMUS = ["GannetPlant", "MracAutopilot"]
 
@@ -96,8 +96,6 @@ def test_instantiating_and_freeing_100000_instances_leaves_memory_flat(name, pla
 
 # ---- physical limits: integrate stably or refuse with a reason; never NaN out ----
 
-PLANT_OUT = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
-
 
 def drive_plant(plant_dir, params, tau, steps=2000):
     s = Slave(plant_dir).start(**params)
@@ -105,7 +103,7 @@ def drive_plant(plant_dir, params, tau, steps=2000):
     status = 0
     for _ in range(steps):
         status = status_of(s.fmu.doStep, s.t, 0.01)
-        out = s.get(*PLANT_OUT)
+        out = s.get(*real_names(PLANT_FMU, "output"))
         assert all(math.isfinite(v) for v in out), out
         if status:
             break
@@ -137,7 +135,7 @@ def test_extreme_parameters_integrate_or_are_refused_with_a_reason(plant_dir, pa
 def test_autopilot_outputs_stay_finite_for_wild_measurements(autopilot_dir):
     s = Slave(autopilot_dir).start()
     rng = np.random.default_rng(7)
-    names = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
+    names = real_names(AUTOPILOT_FMU, "input")
     outs = [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"]
     refused = None
     for k in range(3000):

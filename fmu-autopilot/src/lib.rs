@@ -1,6 +1,6 @@
 //! The paper's autopilot: way-point guidance with LSPB references and three
 //! independent Model Reference Adaptive Controllers (surge, heave, yaw),
-//! made precise by `shared/docs/paper-model.md`.
+//! made precise in `docs/model.md`.
 //!
 //! * [`lspb`]: linear segment with parabolic blends (paper eq. 7);
 //! * [`waypoints`]: the `"x,y,z; x,y,z; ..."` mission string;

@@ -1,5 +1,5 @@
 //! The Gannet AUV: 6-DOF dynamics of the seed paper (eq. 2, Appendix A),
-//! made precise by `shared/docs/paper-model.md`.
+//! made precise in `docs/model.md`.
 //!
 //! * [`params`]: every number of Appendix A, W−B, the initial state, h_max;
 //! * [`kinematics`]: J(η) = diag(R(Θ), T(Θ)), zyx Euler angles;
