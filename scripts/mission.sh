@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh mission
 if [ ! -d "${CARGO_TARGET_DIR:-target}/x86_64-unknown-linux-gnu/release" ]; then
   echo "mission: first build: cargo compiles about 200 crates for the packaging tool and for" >&2
-  echo "mission: glibc 2.17 (FMUs and master); usually 3-4 min on 2 cores, seconds afterwards" >&2
+  echo "mission: glibc 2.17 (FMUs and master); usually 5-7 min on 2 cores, seconds afterwards" >&2
 fi
 cargo run --release --locked -q -p packaging >/dev/null
 echo "mission: packed dist/ (4 FMUs, gannet-master, system files); running the paper mission" >&2

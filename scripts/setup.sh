@@ -12,7 +12,7 @@
 #                        binutils, valgrind, procps, debootstrap     1-2 min
 #   .venv (PyPI)         ziglang (the linker for glibc 2.17); for the tests
 #                        tests/requirements.txt (fmpy, pytest, ...)  <1 / 2 min
-#   ~/.cargo/bin         cargo-zigbuild 0.24.1 (crates.io)           3 min
+#   ~/.cargo/bin         cargo-zigbuild 0.24.1 (crates.io)           2-3 min
 #                        fmi-sim 0.7.0, for the tests               5 min
 # Debian packages need root: run as root, apt-get installs them; otherwise
 # this script stops at once and prints the command to run.
@@ -43,7 +43,7 @@ if [ ${#missing[@]} -gt 0 ]; then
     exit 1
   fi
   say "installing Debian packages: ${missing[*]} (apt-get, usually 1-2 min)"
-  export DEBIAN_FRONTEND=noninteractive
+  export DEBIAN_FRONTEND=noninteractive DEBCONF_NOWARNINGS=yes
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
@@ -63,11 +63,14 @@ fi
 
 # --- Rust tools from crates.io -------------------------------------------------
 install_crate() {  # name version minutes
-  if ! "$1" --version 2>/dev/null | grep -q "$2"; then
+  # fmi-sim prints its version to stderr and exits 1: read both, any status
+  local have
+  have=$("$1" --version 2>&1 || true)
+  if ! grep -q "$2" <<<"$have"; then
     say "installing $1 $2 from crates.io (cargo install, usually $3 min)"
     cargo install "$1" --version "$2" --locked --quiet
   fi
 }
-install_crate cargo-zigbuild 0.24.1 3
+install_crate cargo-zigbuild 0.24.1 2-3
 [ "$level" = test ] && install_crate fmi-sim 0.7.0 5
 exit 0

@@ -2,7 +2,6 @@
 //! model crates directly, and the time to load, instantiate and initialise
 //! the FMUs. Medians over repeats, measured side by side in one run.
 
-use crate::cosim;
 use crate::system::System;
 use anyhow::Result;
 use fmu_autopilot::{Autopilot, AutopilotConfig, Measurement};

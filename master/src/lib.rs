@@ -1,30 +1,25 @@
-//! The co-simulation master: loads `.fmu` files with the `fmi` crate,
-//! connects them as a system file says, steps them at a fixed
-//! communication step and writes results, a summary and the paper's plots.
+//! `gannet-master`, the application on the [`cosim`] engine: runs a system
+//! file and writes results, the mission summary and the paper's plots;
+//! campaigns; the benchmark.
 //!
-//! * [`system`]: the TOML system description, checked against the FMUs;
-//! * [`fmu`]: one FMU instance, variables by name;
-//! * [`schedule`]: the order of the transfers (feedthrough, algebraic loops);
-//! * [`cosim`]: the stepping loop;
-//! * [`record`], [`summary`], [`plots`]: what a run leaves on disk;
+//! * [`summary`], [`plots`]: what a mission run leaves on disk beside the
+//!   engine's `results.csv`;
 //! * [`direct`]: the same mission without FMI, for tests and the benchmark;
-//! * [`simulate`]: one FMU driven by an input CSV;
+//! * [`simulate`]: one FMU driven by an input CSV (`gannet-master simulate`);
 //! * [`bench`]: FMI against direct calls, side by side;
 //! * [`campaign`]: robustness campaigns over drawn parameters, on every core.
+//!
+//! The engine's modules are re-exported under their old paths
+//! (`master::system`, `master::fmu`, ...) for the tests and the binary.
 
 pub mod bench;
 pub mod campaign;
-pub mod capture;
-pub mod cosim;
 pub mod direct;
-pub mod fmu;
 pub mod plots;
-pub mod record;
-pub mod schedule;
 pub mod simulate;
-mod source;
 pub mod summary;
-pub mod system;
+
+pub use cosim::{capture, fmu, record, schedule, source, system};
 
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};

@@ -41,7 +41,7 @@ fn main() -> ExitCode {
     master::capture::install(cli.verbose);
     // Ctrl-C stops the run at the next communication point: the rows so far
     // and the summary are written, and the exit status is non-zero.
-    let _ = ctrlc::set_handler(|| master::cosim::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
+    let _ = ctrlc::set_handler(|| cosim::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
     let result = match cli.command {
         Command::Run { system, out, no_plots } => {
             let stem = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
@@ -64,7 +64,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if master::cosim::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) {
+            if cosim::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) {
                 ExitCode::from(130)
             } else {
                 ExitCode::FAILURE

@@ -3,7 +3,7 @@
 //! Fig. 8 (the six estimates against the true values). NED: depth is drawn
 //! positive down, as "depth".
 
-use crate::cosim::Outcome;
+use cosim::Outcome;
 use crate::record::Trace;
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;

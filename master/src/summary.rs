@@ -2,7 +2,7 @@
 //! peaks, final estimates beside the true values. Columns are found by the
 //! spec's variable names (`*.x_d`, `*.tau_X`, `*.m_x_hat`, ...).
 
-use crate::cosim::Outcome;
+use cosim::Outcome;
 use crate::record::Trace;
 use serde::Serialize;
 use std::collections::BTreeMap;

@@ -4,7 +4,7 @@
 
 mod common;
 
-use master::cosim::{self, Outcome};
+use cosim::Outcome;
 use master::system::System;
 
 fn run(name: &str, text: &str) -> Outcome {

@@ -3,7 +3,7 @@
 
 mod common;
 
-use master::{cosim, direct, system::System};
+use master::{direct, system::System};
 
 #[test]
 fn paper_mission_through_fmi_equals_the_direct_run() {

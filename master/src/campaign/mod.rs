@@ -14,7 +14,7 @@ pub mod draw;
 pub mod report;
 pub mod spec;
 
-use crate::cosim::{self, INTERRUPTED};
+use cosim::INTERRUPTED;
 use crate::fmu::{Causality, Value, VarType};
 use crate::system::{Port, System};
 use anyhow::{anyhow, bail, Context, Result};

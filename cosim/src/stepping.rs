@@ -1,6 +1,7 @@
 //! The fixed-step co-simulation loop. At each communication point t_k the
-//! values cross the connections in dependency order (so the autopilot's τ_k
-//! is computed from the plant's state at t_k), the row is recorded, the stop
+//! values cross the connections in dependency order (so an FMU whose outputs
+//! depend directly on its inputs computes them from the values of t_k), the
+//! row is recorded, the stop
 //! condition is checked, then every FMU steps over [t_k, t_k + H].
 
 use crate::fmu::VarType;

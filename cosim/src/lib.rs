@@ -1,0 +1,23 @@
+//! The co-simulation engine: loads `.fmu` files with the `fmi` crate,
+//! connects them as a system file says and steps them at a fixed
+//! communication step. It knows no model and names no variable of one;
+//! the application (`master/`, binary `gannet-master`) adds the mission
+//! summary, the plots and the campaigns.
+//!
+//! * [`system`]: the TOML system description, checked against the FMUs;
+//! * [`fmu`]: one FMU instance, variables by name (Co-Simulation, or Model
+//!   Exchange integrated here);
+//! * [`schedule`]: the order of the transfers (feedthrough, algebraic loops);
+//! * [`stepping`]: the stepping loop ([`run`]);
+//! * [`record`]: the trace in memory and `results.csv` as the run goes;
+//! * [`capture`]: the FMUs' log messages, per thread.
+
+pub mod capture;
+pub mod fmu;
+pub mod record;
+pub mod schedule;
+pub mod source;
+pub mod stepping;
+pub mod system;
+
+pub use stepping::{initialize, run, run_bare, Outcome, INTERRUPTED};
