@@ -8,8 +8,10 @@
 //! * [`fmu`]: one FMU instance, variables by name (Co-Simulation, or Model
 //!   Exchange integrated here);
 //! * [`schedule`]: the order of the transfers (feedthrough, algebraic loops);
-//! * [`stepping`]: the stepping loop ([`run`]);
-//! * [`record`]: the trace in memory and `results.csv` as the run goes;
+//! * [`stepping`]: the one stepping loop ([`run_with`], and [`run`] keeping
+//!   the rows in memory);
+//! * [`record`]: where the rows go ([`record::Recorder`]): `results.csv` as
+//!   the run goes, the trace in memory, or nothing;
 //! * [`capture`]: the FMUs' log messages, per thread.
 
 pub mod capture;
@@ -20,4 +22,4 @@ pub mod source;
 pub mod stepping;
 pub mod system;
 
-pub use stepping::{initialize, run, run_bare, Outcome, INTERRUPTED};
+pub use stepping::{columns, initialize, run, run_with, Ended, Outcome, INTERRUPTED};

@@ -1,12 +1,45 @@
-//! Results as they are computed: a CSV written through as the run goes
-//! (flushed every few hundred rows and on the way out, so a failed or
-//! interrupted run keeps every row it computed), and the same rows in
-//! memory for the summary and the plots.
+//! Where the rows of a run go, as they are computed: the [`Recorder`]s the
+//! stepping loop writes to. A CSV written through as the run goes
+//! ([`CsvSink`]: flushed every few hundred rows and on the way out, so a
+//! failed or interrupted run keeps every row it computed), the rows in
+//! memory ([`Trace`], for the summary and the plots), or nothing
+//! ([`NoRecord`], for the benchmark); a pair of recorders writes to both.
 
 use anyhow::{Context, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
+
+/// Receives every row of a run (time first, then the recorded variables).
+pub trait Recorder {
+    fn row(&mut self, values: &[f64]) -> Result<()>;
+    /// The run ends (or stops at a fault): make what was written durable.
+    fn flush(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Records nothing.
+pub struct NoRecord;
+
+impl Recorder for NoRecord {
+    #[inline]
+    fn row(&mut self, _: &[f64]) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Both recorders, in turn.
+impl<A: Recorder + ?Sized, B: Recorder + ?Sized> Recorder for (&mut A, &mut B) {
+    fn row(&mut self, values: &[f64]) -> Result<()> {
+        self.0.row(values)?;
+        self.1.row(values)
+    }
+    fn flush(&mut self) -> Result<()> {
+        self.0.flush()?;
+        self.1.flush()
+    }
+}
 
 pub struct Trace {
     pub columns: Vec<String>,
@@ -32,6 +65,13 @@ impl Trace {
     }
 }
 
+impl Recorder for Trace {
+    fn row(&mut self, values: &[f64]) -> Result<()> {
+        self.rows.push(values.to_vec());
+        Ok(())
+    }
+}
+
 pub struct CsvSink {
     out: BufWriter<File>,
     pending: usize,
@@ -47,7 +87,7 @@ impl CsvSink {
         Ok(CsvSink { out, pending: 0 })
     }
 
-    pub fn row(&mut self, values: &[f64]) -> Result<()> {
+    fn write_row(&mut self, values: &[f64]) -> Result<()> {
         let mut first = true;
         for v in values {
             if !first {
@@ -59,14 +99,23 @@ impl CsvSink {
         self.out.write_all(b"\n")?;
         self.pending += 1;
         if self.pending >= FLUSH_EVERY {
-            self.flush()?;
+            self.flush_now()?;
         }
         Ok(())
     }
 
-    pub fn flush(&mut self) -> Result<()> {
+    fn flush_now(&mut self) -> Result<()> {
         self.pending = 0;
         self.out.flush().context("flushing the results file")
+    }
+}
+
+impl Recorder for CsvSink {
+    fn row(&mut self, values: &[f64]) -> Result<()> {
+        self.write_row(values)
+    }
+    fn flush(&mut self) -> Result<()> {
+        self.flush_now()
     }
 }
 

@@ -5,7 +5,7 @@
 //! condition is checked, then every FMU steps over [t_k, t_k + H].
 
 use crate::fmu::VarType;
-use crate::record::{CsvSink, Trace};
+use crate::record::{Recorder, Trace};
 use crate::schedule::{plan, Batch};
 use crate::system::System;
 use anyhow::Result;
@@ -16,10 +16,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// point, keeping every row computed so far.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 
-/// How a run ended. `error` holds the failure of an FMU, if any; the trace
-/// then has every row computed before it.
-pub struct Outcome {
-    pub trace: Trace,
+/// How the loop ended. `error` holds the failure of an FMU, if any; the
+/// recorder then has every row computed before it.
+pub struct Ended {
     pub stopped_by_condition: bool,
     pub t_end: f64,
     pub steps: usize,
@@ -27,6 +26,24 @@ pub struct Outcome {
     /// Real parameters of every instance after initialization, by
     /// `instance.name` (the "true values" for the summary).
     pub parameters: BTreeMap<String, f64>,
+}
+
+/// A run with its rows in memory: what [`run`] returns.
+pub struct Outcome {
+    pub trace: Trace,
+    pub stopped_by_condition: bool,
+    pub t_end: f64,
+    pub steps: usize,
+    pub error: Option<anyhow::Error>,
+    pub parameters: BTreeMap<String, f64>,
+}
+
+/// The column names of a system's rows: `time`, then `instance.variable`
+/// for each recorded variable.
+pub fn columns(sys: &System) -> Vec<String> {
+    let mut columns = vec!["time".to_string()];
+    columns.extend(sys.record.iter().map(|p| sys.port_name(p)));
+    columns
 }
 
 /// What to read from one FMU for a row, per type, and where it goes.
@@ -131,23 +148,35 @@ fn read_row(sys: &mut System, groups: &[RecordGroup], row: &mut [f64], real: &mu
     Ok(())
 }
 
-/// Initialize and run to the stop condition or the stop time.
-pub fn run(sys: &mut System, mut sink: Option<&mut CsvSink>, progress: Option<&indicatif::ProgressBar>) -> Result<Outcome> {
+/// Initialize and run to the stop condition or the stop time, keeping the
+/// rows in memory and also writing them to `sink` if given.
+pub fn run(sys: &mut System, sink: Option<&mut dyn Recorder>, progress: Option<&indicatif::ProgressBar>) -> Result<Outcome> {
+    let mut trace = Trace::new(columns(sys));
+    let ended = match sink {
+        Some(sink) => run_with(sys, &mut (&mut trace, sink), progress)?,
+        None => run_with(sys, &mut trace, progress)?,
+    };
+    let Ended { stopped_by_condition, t_end, steps, error, parameters } = ended;
+    Ok(Outcome { trace, stopped_by_condition, t_end, steps, error, parameters })
+}
+
+/// The stepping loop, the one every run goes through: initialize, then at
+/// each communication point transfer, read the row, hand it to `recorder`,
+/// check the stop condition, step every FMU.
+pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<&indicatif::ProgressBar>) -> Result<Ended> {
     let batches = plan(sys)?;
     let parameters = initialize(sys)?;
-    let mut columns = vec!["time".to_string()];
-    columns.extend(sys.record.iter().map(|p| sys.port_name(p)));
+    let n_columns = 1 + sys.record.len();
     let groups = record_groups(sys);
     let stop_col = sys.stop_when.as_ref().and_then(|s| {
         sys.record.iter().position(|p| p.fmu == s.fmu && p.var.vr == s.var.vr && p.var.ty == s.var.ty).map(|i| i + 1)
     });
     let widest = sys.fmus.iter().map(|f| f.vars.len()).max().unwrap_or(0);
     let (mut real, mut int) = (vec![0.0; widest], vec![0i32; widest]);
-    let mut trace = Trace::new(columns);
+    let mut row = vec![0.0; n_columns];
     let (h, t0) = (sys.step, sys.start_time);
     let n_max = ((sys.stop_time - t0) / h).round() as usize;
-    let outcome = |trace, stopped, t_end, steps, error| Outcome {
-        trace,
+    let ended = |stopped, t_end, steps, error| Ended {
         stopped_by_condition: stopped,
         t_end,
         steps,
@@ -156,7 +185,6 @@ pub fn run(sys: &mut System, mut sink: Option<&mut CsvSink>, progress: Option<&i
     };
     for k in 0..=n_max {
         let t = t0 + k as f64 * h;
-        let mut row = vec![0.0; trace.columns.len()];
         row[0] = t;
         let step = (|| -> Result<bool> {
             transfer(sys, &batches, &mut real, &mut int)?;
@@ -174,27 +202,23 @@ pub fn run(sys: &mut System, mut sink: Option<&mut CsvSink>, progress: Option<&i
         })();
         let stop = match step {
             Ok(stop) => stop,
-            Err(e) => return Ok(outcome(trace, false, t, k, Some(e))),
-        };
-        if let Some(s) = sink.as_deref_mut() {
-            s.row(&row)?;
-        }
-        trace.rows.push(row);
-        if stop || k == n_max {
-            if let Some(s) = sink.as_deref_mut() {
-                s.flush()?;
+            Err(e) => {
+                recorder.flush()?;
+                return Ok(ended(false, t, k, Some(e)));
             }
+        };
+        recorder.row(&row)?;
+        if stop || k == n_max {
+            recorder.flush()?;
             for f in &mut sys.fmus {
                 f.terminate();
             }
-            return Ok(outcome(trace, stop, t, k, None));
+            return Ok(ended(stop, t, k, None));
         }
         for f in &mut sys.fmus {
             if let Err(e) = f.do_step(t, h) {
-                if let Some(s) = sink.as_deref_mut() {
-                    s.flush()?;
-                }
-                return Ok(outcome(trace, false, t, k, Some(e)));
+                recorder.flush()?;
+                return Ok(ended(false, t, k, Some(e)));
             }
         }
         if let Some(p) = progress {
@@ -203,39 +227,10 @@ pub fn run(sys: &mut System, mut sink: Option<&mut CsvSink>, progress: Option<&i
             }
         }
         if INTERRUPTED.load(Ordering::Relaxed) {
-            if let Some(s) = sink.as_deref_mut() {
-                s.flush()?;
-            }
+            recorder.flush()?;
             let e = anyhow::anyhow!("interrupted (Ctrl-C) at t = {} s", t + h);
-            return Ok(outcome(trace, false, t + h, k + 1, Some(e)));
+            return Ok(ended(false, t + h, k + 1, Some(e)));
         }
     }
     unreachable!("the loop returns at k = n_max")
-}
-
-/// The loop without recording, for the benchmark: transfers, the stop
-/// check, the steps. Returns the number of steps taken.
-pub fn run_bare(sys: &mut System, batches: &[Batch]) -> Result<usize> {
-    let widest = sys.fmus.iter().map(|f| f.vars.len()).max().unwrap_or(0);
-    let (mut real, mut int) = (vec![0.0; widest], vec![0i32; widest]);
-    let (h, t0) = (sys.step, sys.start_time);
-    let n_max = ((sys.stop_time - t0) / h).round() as usize;
-    let stop = sys.stop_when.as_ref().map(|s| (s.fmu, [s.var.vr]));
-    for k in 0..=n_max {
-        let t = t0 + k as f64 * h;
-        transfer(sys, batches, &mut real, &mut int)?;
-        if let Some((f, vr)) = &stop {
-            sys.fmus[*f].get_boolean(vr, &mut int[..1])?;
-            if int[0] != 0 {
-                return Ok(k);
-            }
-        }
-        if k == n_max {
-            return Ok(k);
-        }
-        for f in &mut sys.fmus {
-            f.do_step(t, h)?;
-        }
-    }
-    Ok(n_max)
 }

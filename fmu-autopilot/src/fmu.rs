@@ -41,6 +41,15 @@ impl MracAutopilotFmu {
     }
 }
 
+/// The commands τ_X, τ_Z, τ_N (eq. 4), by FMU name: the names the
+/// application's summary, plots and campaign tables use.
+pub const COMMANDS: [&str; 3] = ["tau_X", "tau_Z", "tau_N"];
+/// The six estimates p̂ = [m_x d_x m_z d_z m_N d_N] (eq. 5), by FMU name.
+pub const ESTIMATES: [&str; 6] = ["m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"];
+/// The plant parameter each estimate approximates: per DOF the model
+/// m·v̇ + d·|v|·v (eq. 7), m the inertia and d the quadratic damping.
+pub const ESTIMATED_PLANT_PARAMETERS: [&str; 6] = ["m_x", "d_quad_x", "m_z", "d_quad_z", "m_N", "d_quad_N"];
+
 type V = Variable<MracAutopilotFmu>;
 const REF_DEPS: Deps = Deps::On(&["x", "y", "z", "psi"]);
 const NO_INPUTS: Deps = Deps::On(&[]);
@@ -71,22 +80,22 @@ impl Interface for MracAutopilotFmu {
         V::real_input("q", 11, Some("rad/s"), "Measured pitch rate (unused by the law)", |m| m.meas.nu[4], |m, v| m.meas.nu[4] = v),
         V::real_input("r", 12, Some("rad/s"), "Measured yaw rate", |m| m.meas.nu[5], |m, v| m.meas.nu[5] = v),
         // --- outputs: commands, references, estimates, progress ---
-        V::real_output("tau_X", 20, Some("N"), "Surge force command (eq. 4)", |m| m.cmd_or(|c| c.surge.tau))
+        V::real_output(COMMANDS[0], 20, Some("N"), "Surge force command (eq. 4)", |m| m.cmd_or(|c| c.surge.tau))
             .output_deps(Deps::On(&["x", "y", "z", "psi", "u"])),
-        V::real_output("tau_Z", 21, Some("N"), "Heave force command (eq. 4)", |m| m.cmd_or(|c| c.heave.tau))
+        V::real_output(COMMANDS[1], 21, Some("N"), "Heave force command (eq. 4)", |m| m.cmd_or(|c| c.heave.tau))
             .output_deps(Deps::On(&["x", "y", "z", "psi", "w"])),
-        V::real_output("tau_N", 22, Some("N.m"), "Yaw moment command (eq. 4)", |m| m.cmd_or(|c| c.yaw.tau))
+        V::real_output(COMMANDS[2], 22, Some("N.m"), "Yaw moment command (eq. 4)", |m| m.cmd_or(|c| c.yaw.tau))
             .output_deps(Deps::On(&["x", "y", "z", "psi", "r"])),
         V::real_output("x_d", 23, Some("m"), "Reference north position", |m| m.cmd_or(|c| c.reference.pos.x)).output_deps(REF_DEPS),
         V::real_output("y_d", 24, Some("m"), "Reference east position", |m| m.cmd_or(|c| c.reference.pos.y)).output_deps(REF_DEPS),
         V::real_output("z_d", 25, Some("m"), "Reference depth", |m| m.cmd_or(|c| c.reference.pos.z)).output_deps(REF_DEPS),
         V::real_output("psi_d", 26, Some("rad"), "Reference heading (course plus line of sight)", |m| m.cmd_or(|c| c.reference.psi)).output_deps(REF_DEPS),
-        V::real_output("m_x_hat", 30, Some("kg"), "Estimated surge mass", |m| m.autopilot.surge.m_hat).output_deps(NO_INPUTS),
-        V::real_output("d_x_hat", 31, Some("kg/m"), "Estimated quadratic surge damping", |m| m.autopilot.surge.d_hat).output_deps(NO_INPUTS),
-        V::real_output("m_z_hat", 32, Some("kg"), "Estimated heave mass", |m| m.autopilot.heave.m_hat).output_deps(NO_INPUTS),
-        V::real_output("d_z_hat", 33, Some("kg/m"), "Estimated quadratic heave damping", |m| m.autopilot.heave.d_hat).output_deps(NO_INPUTS),
-        V::real_output("m_N_hat", 34, Some("kg.m2"), "Estimated yaw inertia", |m| m.autopilot.yaw.m_hat).output_deps(NO_INPUTS),
-        V::real_output("d_N_hat", 35, Some("kg.m2"), "Estimated quadratic yaw damping", |m| m.autopilot.yaw.d_hat).output_deps(NO_INPUTS),
+        V::real_output(ESTIMATES[0], 30, Some("kg"), "Estimated surge mass", |m| m.autopilot.surge.m_hat).output_deps(NO_INPUTS),
+        V::real_output(ESTIMATES[1], 31, Some("kg/m"), "Estimated quadratic surge damping", |m| m.autopilot.surge.d_hat).output_deps(NO_INPUTS),
+        V::real_output(ESTIMATES[2], 32, Some("kg"), "Estimated heave mass", |m| m.autopilot.heave.m_hat).output_deps(NO_INPUTS),
+        V::real_output(ESTIMATES[3], 33, Some("kg/m"), "Estimated quadratic heave damping", |m| m.autopilot.heave.d_hat).output_deps(NO_INPUTS),
+        V::real_output(ESTIMATES[4], 34, Some("kg.m2"), "Estimated yaw inertia", |m| m.autopilot.yaw.m_hat).output_deps(NO_INPUTS),
+        V::real_output(ESTIMATES[5], 35, Some("kg.m2"), "Estimated quadratic yaw damping", |m| m.autopilot.yaw.d_hat).output_deps(NO_INPUTS),
         V::integer_output("waypoint_index", 40, "Index (0-based) of the way-point being approached", |m| m.autopilot.waypoint_index() as i32)
             .output_deps(REF_DEPS),
         V::boolean_output("mission_complete", 41, "The last way-point has been reached", |m| m.autopilot.mission_complete())
@@ -154,8 +163,7 @@ impl FmuModel for MracAutopilotFmu {
         ap.step(&cmd, h);
         if let Some(i) = ap.estimates().iter().position(|p| !p.is_finite()) {
             (ap.surge, ap.heave, ap.yaw, ap.started) = before; // keep the last consistent estimates
-            let names = ["m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"];
-            return Err(format!("the adaptation diverged: {} would not be finite after a step of {h} s", names[i]));
+            return Err(format!("the adaptation diverged: {} would not be finite after a step of {h} s", ESTIMATES[i]));
         }
         Ok(())
     }

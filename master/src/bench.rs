@@ -1,11 +1,15 @@
-//! `bench`: the paper mission through FMI against the same loop calling the
-//! model crates directly, and the time to load, instantiate and initialise
-//! the FMUs. Medians over repeats, measured side by side in one run.
+//! `bench`: the paper mission through FMI against the same mission calling
+//! the model crates directly, and the time to load and instantiate the
+//! FMUs. Medians over repeats, measured side by side in one run. The FMI
+//! side is the loop `run` uses ([`cosim::run_with`]: transfers, the recorded
+//! row read from the FMUs, the stop check, the steps), with a recorder that
+//! keeps nothing; the direct side builds the same row ([`crate::direct::run`]).
 
+use crate::record::NoRecord;
 use crate::system::System;
 use anyhow::Result;
-use fmu_autopilot::{Autopilot, AutopilotConfig, Measurement};
-use fmu_plant::{Plant, PlantParams, Vector3, Vector6};
+use fmu_autopilot::AutopilotConfig;
+use fmu_plant::PlantParams;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -24,26 +28,6 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-/// The direct loop: command, stop check, adaptation step, plant step.
-pub fn direct_mission(h: f64, stop_time: f64) -> usize {
-    let mut plant = Plant::new(PlantParams::default());
-    let mut ap = Autopilot::new(AutopilotConfig::default());
-    let n_max = (stop_time / h).round() as usize;
-    let mut events = Vec::new();
-    for k in 0..=n_max {
-        let t = k as f64 * h;
-        let m = Measurement { eta: plant.eta, nu: plant.nu };
-        let c = ap.command(t, &m, &mut events);
-        if ap.mission_complete() || k == n_max {
-            return k;
-        }
-        ap.step(&c, h);
-        let tau = Vector6::new(c.surge.tau, 0.0, c.heave.tau, 0.0, 0.0, c.yaw.tau);
-        plant.step(h, &tau, &Vector3::zeros()).expect("integrable");
-    }
-    n_max
-}
-
 pub fn main(args: Args) -> Result<()> {
     let mut fmi_ns = Vec::new();
     let mut direct_ns = Vec::new();
@@ -52,25 +36,27 @@ pub fn main(args: Args) -> Result<()> {
     for _ in 0..args.repeats.max(1) {
         let t0 = Instant::now();
         let mut sys = System::load(&args.system)?;
-        let batches = crate::schedule::plan(&sys)?;
-        cosim::initialize(&mut sys)?;
         load_ms.push(t0.elapsed().as_secs_f64() * 1e3);
 
         let t1 = Instant::now();
-        let n = cosim::run_bare(&mut sys, &batches)?;
-        fmi_ns.push(t1.elapsed().as_secs_f64() * 1e9 / n as f64);
+        let ended = cosim::run_with(&mut sys, &mut NoRecord, None)?;
+        fmi_ns.push(t1.elapsed().as_secs_f64() * 1e9 / ended.steps as f64);
+        if let Some(e) = ended.error {
+            return Err(e);
+        }
 
         let t2 = Instant::now();
-        let m = direct_mission(sys.step, sys.stop_time);
+        let (_, t_end) = crate::direct::run(PlantParams::default(), AutopilotConfig::default(), sys.step, sys.stop_time, |_| {});
+        let m = (t_end / sys.step).round() as usize;
         direct_ns.push(t2.elapsed().as_secs_f64() * 1e9 / m as f64);
-        steps = n;
-        anyhow::ensure!(n == m, "the FMI run took {n} steps, the direct run {m}");
+        steps = ended.steps;
+        anyhow::ensure!(steps == m, "the FMI run took {steps} steps, the direct run {m}");
     }
     let (f, d, l) = (median(fmi_ns), median(direct_ns), median(load_ms));
     println!("paper mission, {steps} communication steps, median of {} repeats", args.repeats.max(1));
     println!("  through FMI (2 FMUs, fmi crate):   {f:8.0} ns/step   {:7.1} ms/mission", f * steps as f64 / 1e6);
     println!("  direct calls of the model crates:  {d:8.0} ns/step   {:7.1} ms/mission", d * steps as f64 / 1e6);
     println!("  ratio FMI / direct:                {:8.3}", f / d);
-    println!("  load + instantiate + initialise both FMUs: {l:.2} ms");
+    println!("  load + instantiate both FMUs: {l:.2} ms");
     Ok(())
 }

@@ -3,8 +3,11 @@
 //! follows the master's loop exactly, including the clocks the FMUs see
 //! (each FMU's time after a step is t_k + H, as the FMI layer keeps it).
 
+use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_autopilot::{Autopilot, AutopilotConfig, Measurement};
+use fmu_plant::fmu::GannetPlantFmu;
 use fmu_plant::{Plant, PlantParams, Vector3, Vector6};
+use model_description::{Causality, Interface};
 
 /// One row per communication point: time, η (6), ν (6), τ_X τ_Z τ_N,
 /// x_d y_d z_d ψ_d, the six estimates, way-point index, mission complete.
@@ -40,10 +43,15 @@ pub fn run(plant: PlantParams, config: AutopilotConfig, h: f64, stop_time: f64, 
     unreachable!()
 }
 
-/// Column names of [`run`]'s rows, as the master names them.
-pub const COLUMNS: [&str; 28] = [
-    "time", "plant.x", "plant.y", "plant.z", "plant.phi", "plant.theta", "plant.psi", "plant.u", "plant.v", "plant.w",
-    "plant.p", "plant.q", "plant.r", "autopilot.tau_X", "autopilot.tau_Z", "autopilot.tau_N", "autopilot.x_d",
-    "autopilot.y_d", "autopilot.z_d", "autopilot.psi_d", "autopilot.m_x_hat", "autopilot.d_x_hat", "autopilot.m_z_hat",
-    "autopilot.d_z_hat", "autopilot.m_N_hat", "autopilot.d_N_hat", "autopilot.waypoint_index", "autopilot.mission_complete",
-];
+/// Column names of [`run`]'s rows, as the master names them: `time`, then
+/// the outputs of the plant and of the autopilot in the order of their
+/// variable tables (the order in which `run` fills the row).
+pub fn columns() -> Vec<String> {
+    fn outputs<M: Interface>(instance: &str) -> impl Iterator<Item = String> + '_ {
+        M::VARIABLES.iter().filter(|v| v.causality == Causality::Output).map(move |v| format!("{instance}.{}", v.name))
+    }
+    let mut c = vec!["time".to_string()];
+    c.extend(outputs::<GannetPlantFmu>("plant"));
+    c.extend(outputs::<MracAutopilotFmu>("autopilot"));
+    c
+}

@@ -38,9 +38,7 @@ pub fn run_system(system_file: &Path, out: &Path, plots: bool, progress: bool) -
     let mut sys = system::System::load(system_file)?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     let csv = out.join("results.csv");
-    let mut columns = vec!["time".to_string()];
-    columns.extend(sys.record.iter().map(|p| sys.port_name(p)));
-    let mut sink = record::CsvSink::create(&csv, &columns)?;
+    let mut sink = record::CsvSink::create(&csv, &cosim::columns(&sys))?;
     let bar = progress.then(|| {
         let n = ((sys.stop_time - sys.start_time) / sys.step).round() as u64;
         let bar = indicatif::ProgressBar::new(n);

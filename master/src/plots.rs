@@ -4,6 +4,7 @@
 //! positive down, as "depth".
 
 use cosim::Outcome;
+use fmu_autopilot::fmu::{ESTIMATES, ESTIMATED_PLANT_PARAMETERS};
 use crate::record::Trace;
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
@@ -133,7 +134,7 @@ pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
     t8.rows = t.rows.clone();
     let truth = |p: &str| o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(p)).map(|(_, v)| *v);
     let mut rows8 = Vec::new();
-    for (est, param) in [("m_x_hat", "m_x"), ("d_x_hat", "d_quad_x"), ("m_z_hat", "m_z"), ("d_z_hat", "d_quad_z"), ("m_N_hat", "m_N"), ("d_N_hat", "d_quad_N")] {
+    for (est, param) in ESTIMATES.into_iter().zip(ESTIMATED_PLANT_PARAMETERS) {
         let c = col(t, est)?;
         let mut curves = vec![(c, est.to_string(), BLUE)];
         if let Some(v) = truth(param) {

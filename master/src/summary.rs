@@ -3,6 +3,7 @@
 //! spec's variable names (`*.x_d`, `*.tau_X`, `*.m_x_hat`, ...).
 
 use cosim::Outcome;
+use fmu_autopilot::fmu::{COMMANDS, ESTIMATES, ESTIMATED_PLANT_PARAMETERS};
 use crate::record::Trace;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -42,16 +43,6 @@ pub struct Summary {
     pub max_abs_tau: BTreeMap<String, f64>,
     pub estimates: Vec<Estimate>,
 }
-
-/// The plant parameter each estimate approximates.
-const ESTIMATES: [(&str, &str); 6] = [
-    ("m_x_hat", "m_x"),
-    ("d_x_hat", "d_quad_x"),
-    ("m_z_hat", "m_z"),
-    ("d_z_hat", "d_quad_z"),
-    ("m_N_hat", "m_N"),
-    ("d_N_hat", "d_quad_N"),
-];
 
 fn stats(values: impl Iterator<Item = f64>) -> Option<Stats> {
     let (mut n, mut sq, mut max) = (0usize, 0.0, 0.0f64);
@@ -108,7 +99,7 @@ pub fn summarize(system: &str, o: &Outcome) -> Summary {
         _ => (None, None),
     };
     let mut max_abs_tau = BTreeMap::new();
-    for dof in ["tau_X", "tau_Z", "tau_N"] {
+    for dof in COMMANDS {
         if let Some(c) = t.column_ending(dof) {
             if let Some(s) = stats(t.series(c)) {
                 max_abs_tau.insert(dof.to_string(), s.max);
@@ -117,6 +108,7 @@ pub fn summarize(system: &str, o: &Outcome) -> Summary {
     }
     let estimates = ESTIMATES
         .iter()
+        .zip(ESTIMATED_PLANT_PARAMETERS)
         .filter_map(|(est, truth)| {
             let c = t.column_ending(est)?;
             Some(Estimate {

@@ -8,7 +8,7 @@ use master::campaign::{execute, spec::Campaign};
 
 /// A campaign file beside the paper system, in a scratch folder.
 fn campaign(name: &str, body: &str) -> Campaign {
-    let (system, dir) = common::system_file(name, common::PAPER);
+    let (system, dir) = common::system_file(name, &common::paper());
     let path = dir.join("campaign.toml");
     let text = format!(
         "[campaign]\nsystem = \"{}\"\n{body}",
@@ -98,7 +98,7 @@ fn a_run_with_a_refused_parameter_is_recorded_and_the_campaign_goes_on() {
 
 #[test]
 fn campaign_file_errors_name_the_line() {
-    let (system, dir) = common::system_file("campaign-errors", common::PAPER);
+    let (system, dir) = common::system_file("campaign-errors", &common::paper());
     let sys = system.file_name().unwrap().to_string_lossy().to_string();
     for (body, want) in [
         ("draws = 0\nseed = 1\n", "campaign.toml:3: draws = 0 must be at least 1"),

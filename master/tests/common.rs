@@ -24,7 +24,31 @@ pub fn system_file(name: &str, text: &str) -> (PathBuf, PathBuf) {
     (path, dir)
 }
 
-pub const PAPER: &str = r#"
+/// The paper mission, `missions/paper.toml`, with `plant` and `autopilot`
+/// in place of the two `fmu = ...` lines (so a test can point them at other
+/// archives or add an interface); `{dist}` stands for the packed FMUs.
+pub fn paper_with(plant: &str, autopilot: &str) -> String {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../missions/paper.toml");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let (p, a) = (r#"fmu = "../dist/GannetPlant.fmu""#, r#"fmu = "../dist/MracAutopilot.fmu""#);
+    assert!(text.contains(p) && text.contains(a), "{} names the two FMUs in dist/", path.display());
+    text.replace(p, plant).replace(a, autopilot)
+}
+
+/// The paper mission as it is, on the packed FMI 2.0 archives.
+pub fn paper() -> String {
+    paper_with(r#"fmu = "{dist}/GannetPlant.fmu""#, r#"fmu = "{dist}/MracAutopilot.fmu""#)
+}
+
+/// The 1-based line of `text` on which `needle` first appears: where an
+/// error about that line must point.
+pub fn line_of(text: &str, needle: &str) -> usize {
+    1 + text.lines().position(|l| l.contains(needle)).unwrap_or_else(|| panic!("`{needle}` not in the text"))
+}
+
+/// A small system of the paper's two FMUs, whose line numbers the error
+/// tests count (the paper mission itself is [`paper`]).
+pub const SMALL_SYSTEM: &str = r#"
 [experiment]
 stop_time = 1500.0
 step = 0.01

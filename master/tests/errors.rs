@@ -15,43 +15,43 @@ fn load_err(name: &str, text: &str) -> String {
 
 #[test]
 fn unknown_instance_in_a_connection_names_line_and_instance() {
-    let text = format!("{}\n[[connection]]\nfrom = \"plnt.x\"\nto = \"autopilot.x\"\n", common::PAPER);
+    let text = format!("{}\n[[connection]]\nfrom = \"plnt.x\"\nto = \"autopilot.x\"\n", common::SMALL_SYSTEM);
     let e = load_err("unknown-instance", &text);
     assert!(e.contains("system.toml:15:") && e.contains("unknown instance `plnt`"), "{e}");
 }
 
 #[test]
 fn unknown_variable_names_line_and_variable() {
-    let text = common::PAPER.replace("[instances.autopilot]\n", "[instances.autopilot]\nparameters = { K_D_Q = 1.0 }\n");
+    let text = common::SMALL_SYSTEM.replace("[instances.autopilot]\n", "[instances.autopilot]\nparameters = { K_D_Q = 1.0 }\n");
     let e = load_err("unknown-variable", &text);
     assert!(e.contains("system.toml:12:") && e.contains("has no variable `K_D_Q`"), "{e}");
-    let text = common::PAPER.replace("autopilot.mission_complete", "autopilot.mission_done");
+    let text = common::SMALL_SYSTEM.replace("autopilot.mission_complete", "autopilot.mission_done");
     let e = load_err("unknown-stop", &text);
     assert!(e.contains("system.toml:5:") && e.contains("no variable `mission_done`"), "{e}");
 }
 
 #[test]
 fn syntax_errors_and_unknown_fields_name_the_line() {
-    let e = load_err("syntax", &common::PAPER.replace("step = 0.01", "step = = 0.01"));
+    let e = load_err("syntax", &common::SMALL_SYSTEM.replace("step = 0.01", "step = = 0.01"));
     assert!(e.contains("system.toml:4:"), "{e}");
-    let e = load_err("field", &common::PAPER.replace("step = 0.01", "step = 0.01\nstpe = 1"));
+    let e = load_err("field", &common::SMALL_SYSTEM.replace("step = 0.01", "step = 0.01\nstpe = 1"));
     assert!(e.contains("system.toml:5:") && e.contains("stpe"), "{e}");
 }
 
 #[test]
 fn wrong_types_and_causalities_are_refused() {
-    let e = load_err("type", &common::PAPER.replace("[instances.autopilot]\n", "[instances.autopilot]\nparameters = { waypoints = 3.0 }\n"));
+    let e = load_err("type", &common::SMALL_SYSTEM.replace("[instances.autopilot]\n", "[instances.autopilot]\nparameters = { waypoints = 3.0 }\n"));
     assert!(e.contains("system.toml:12:") && e.contains("`autopilot.waypoints` is String"), "{e}");
-    let text = format!("{}\n[[connection]]\nfrom = \"autopilot.x\"\nto = \"plant.tau_X\"\n", common::PAPER);
+    let text = format!("{}\n[[connection]]\nfrom = \"autopilot.x\"\nto = \"plant.tau_X\"\n", common::SMALL_SYSTEM);
     let e = load_err("not-output", &text);
     assert!(e.contains("`autopilot.x` is not an output"), "{e}");
-    let e = load_err("step", &common::PAPER.replace("step = 0.01", "step = 0.0"));
+    let e = load_err("step", &common::SMALL_SYSTEM.replace("step = 0.01", "step = 0.0"));
     assert!(e.contains("system.toml:4:") && e.contains("step = 0 must be > 0"), "{e}");
 }
 
 #[test]
 fn missing_fmu_file_is_named() {
-    let e = load_err("missing", &common::PAPER.replace("GannetPlant.fmu", "NoSuchPlant.fmu"));
+    let e = load_err("missing", &common::SMALL_SYSTEM.replace("GannetPlant.fmu", "NoSuchPlant.fmu"));
     assert!(e.contains("system.toml:9:") && e.contains("NoSuchPlant.fmu: no such FMU file"), "{e}");
 }
 
@@ -61,7 +61,7 @@ fn an_algebraic_loop_is_refused() {
         "{}\n[instances.second]\nfmu = \"{{dist}}/MracAutopilot.fmu\"\n\
          [[connection]]\nfrom = \"autopilot.tau_X\"\nto = \"second.u\"\n\
          [[connection]]\nfrom = \"second.tau_X\"\nto = \"autopilot.psi\"\n",
-        common::PAPER.replace("connect_by_name = true", "connect_by_name = false")
+        common::SMALL_SYSTEM.replace("connect_by_name = true", "connect_by_name = false")
     );
     let (path, _dir) = common::system_file("loop", &text);
     let sys = System::load(&path).unwrap();
@@ -72,7 +72,7 @@ fn an_algebraic_loop_is_refused() {
 #[test]
 fn a_failing_fmu_stops_the_run_with_its_message_and_keeps_the_rows() {
     // pitched up and pitching: the plant reaches θ = 90° within a second
-    let text = common::PAPER.replace(
+    let text = common::SMALL_SYSTEM.replace(
         "[instances.autopilot]\n",
         "[instances.plant.parameters]\ntheta0 = 1.4\nq0 = 1.0\n\n[instances.autopilot]\n",
     );

@@ -31,7 +31,7 @@ fn rewrite_fmu(src: &Path, dst: &Path, edit: impl Fn(&str, Vec<u8>) -> Option<Ve
 
 /// A system whose plant is `plant` (a path), in its own folder.
 fn system_with_plant(name: &str, plant: &Path) -> (PathBuf, PathBuf) {
-    let text = common::PAPER.replace("{dist}/GannetPlant.fmu", &plant.display().to_string());
+    let text = common::SMALL_SYSTEM.replace("{dist}/GannetPlant.fmu", &plant.display().to_string());
     common::system_file(name, &text)
 }
 
@@ -87,7 +87,7 @@ fn a_missing_binary_for_this_platform_is_named() {
 
 #[test]
 fn an_unwritable_output_folder_is_named() {
-    let (sys, d) = common::system_file("unwritable", common::PAPER);
+    let (sys, d) = common::system_file("unwritable", &common::paper());
     let file = d.join("a-file");
     std::fs::write(&file, "x").unwrap();
     let out = file.join("results");
@@ -99,7 +99,7 @@ fn an_unwritable_output_folder_is_named() {
 #[test]
 fn ctrl_c_stops_the_run_and_keeps_every_row() {
     // no stop condition: 150 000 steps, long enough to interrupt
-    let text = common::PAPER.replace("stop_when = \"autopilot.mission_complete\"\n", "");
+    let text = common::paper().replace("stop_when = \"autopilot.mission_complete\"\n", "");
     let (sys, d) = common::system_file("ctrl-c", &text);
     let out = d.join("out");
     let mut child = Command::new(bin())

@@ -17,25 +17,6 @@ fn run(name: &str, text: &str) -> Outcome {
     outcome
 }
 
-/// The paper system with the given plant and autopilot lines.
-fn system(plant: &str, autopilot: &str) -> String {
-    format!(
-        r#"
-[experiment]
-stop_time = 1500.0
-step = 0.01
-stop_when = "autopilot.mission_complete"
-connect_by_name = true
-
-[instances.plant]
-{plant}
-
-[instances.autopilot]
-{autopilot}
-"#
-    )
-}
-
 /// Largest difference over every recorded column and row, with its column.
 fn largest_difference(a: &Outcome, b: &Outcome) -> (f64, String) {
     assert_eq!(a.trace.columns, b.trace.columns, "same columns");
@@ -53,14 +34,14 @@ fn largest_difference(a: &Outcome, b: &Outcome) -> (f64, String) {
 }
 
 fn reference() -> Outcome {
-    run("fmi2-cs", common::PAPER)
+    run("fmi2-cs", &common::paper())
 }
 
 #[test]
 fn fmi3_co_simulation_gives_the_fmi2_trace() {
     let fmi3 = run(
         "fmi3-cs",
-        &system(r#"fmu = "{dist}/GannetPlant-fmi3.fmu""#, r#"fmu = "{dist}/MracAutopilot-fmi3.fmu""#),
+        &common::paper_with(r#"fmu = "{dist}/GannetPlant-fmi3.fmu""#, r#"fmu = "{dist}/MracAutopilot-fmi3.fmu""#),
     );
     let fmi2 = reference();
     let (d, col) = largest_difference(&fmi2, &fmi3);
@@ -78,7 +59,7 @@ fn model_exchange_plant_with_rk4_gives_the_co_simulation_trace() {
     ] {
         let me = run(
             label,
-            &system(&format!("{plant}\ninterface = \"model-exchange\"\nsolver = \"rk4\""), r#"fmu = "{dist}/MracAutopilot.fmu""#),
+            &common::paper_with(&format!("{plant}\ninterface = \"model-exchange\"\nsolver = \"rk4\""), r#"fmu = "{dist}/MracAutopilot.fmu""#),
         );
         let (d, col) = largest_difference(&fmi2, &me);
         eprintln!("{label} (RK4 at H = 0.01 s) vs Co-Simulation: largest difference {d:e} ({col})");
@@ -92,7 +73,7 @@ fn model_exchange_plant_with_dopri5_stays_within_its_tolerance() {
     let fmi2 = reference();
     let me = run(
         "fmi3-me-dopri5",
-        &system(
+        &common::paper_with(
             "fmu = \"{dist}/GannetPlant-fmi3.fmu\"\ninterface = \"model-exchange\"\nsolver = \"dopri5\"\ntolerance = 1e-9",
             r#"fmu = "{dist}/MracAutopilot-fmi3.fmu""#,
         ),
@@ -108,17 +89,18 @@ fn model_exchange_plant_with_dopri5_stays_within_its_tolerance() {
 #[test]
 fn the_autopilot_has_no_model_exchange_interface() {
     for f in ["MracAutopilot.fmu", "MracAutopilot-fmi3.fmu"] {
-        let text = system(r#"fmu = "{dist}/GannetPlant.fmu""#, &format!("fmu = \"{{dist}}/{f}\"\ninterface = \"model-exchange\""));
+        let text = common::paper_with(r#"fmu = "{dist}/GannetPlant.fmu""#, &format!("fmu = \"{{dist}}/{f}\"\ninterface = \"model-exchange\""));
         let (path, _dir) = common::system_file("autopilot-me", &text);
         let err = format!("{:#}", System::load(&path).err().expect("refused"));
-        assert!(err.contains("system.toml:12") && err.contains("has no Model Exchange interface"), "{err}");
+        let line = common::line_of(&text, &format!("fmu = \"{{dist}}/{f}\""));
+        assert!(err.contains(&format!("system.toml:{line}")) && err.contains("has no Model Exchange interface"), "{err}");
     }
 }
 
 #[test]
 fn an_fmi3_refusal_reaches_the_master_with_the_fmus_reason() {
     master::capture::install(false);
-    let text = system(
+    let text = common::paper_with(
         "fmu = \"{dist}/GannetPlant-fmi3.fmu\"\n[instances.plant.parameters]\nm_x = -1.0",
         r#"fmu = "{dist}/MracAutopilot-fmi3.fmu""#,
     );
@@ -130,8 +112,9 @@ fn an_fmi3_refusal_reaches_the_master_with_the_fmus_reason() {
 
 #[test]
 fn a_bad_tolerance_is_named() {
-    let text = system("fmu = \"{dist}/GannetPlant.fmu\"\ninterface = \"model-exchange\"\nsolver = \"dopri5\"\ntolerance = 2.0", r#"fmu = "{dist}/MracAutopilot.fmu""#);
+    let text = common::paper_with("fmu = \"{dist}/GannetPlant.fmu\"\ninterface = \"model-exchange\"\nsolver = \"dopri5\"\ntolerance = 2.0", r#"fmu = "{dist}/MracAutopilot.fmu""#);
     let (path, _dir) = common::system_file("bad-tolerance", &text);
     let err = format!("{:#}", System::load(&path).err().expect("refused"));
-    assert!(err.contains("system.toml:12") && err.contains("tolerance = 2 must be in (0, 1)"), "{err}");
+    let line = common::line_of(&text, "tolerance = 2.0");
+    assert!(err.contains(&format!("system.toml:{line}")) && err.contains("tolerance = 2 must be in (0, 1)"), "{err}");
 }

@@ -50,6 +50,6 @@ proptest! {
     #[test]
     fn mutated_missions_never_panic(edits in prop::collection::vec((any::<usize>(), any::<u8>(),
                                         prop::sample::select(vec!['=', '"', '[', ']', '.', '\n', 'x', '0', '-', ' '])), 1..5)) {
-        check("mutated", &mutate(common::PAPER, &edits))?;
+        check("mutated", &mutate(&common::paper(), &edits))?;
     }
 }

@@ -8,7 +8,7 @@ use master::{direct, system::System};
 #[test]
 fn paper_mission_through_fmi_equals_the_direct_run() {
     master::capture::install(false);
-    let (path, _dir) = common::system_file("paper", common::PAPER);
+    let (path, _dir) = common::system_file("paper", &common::paper());
     let mut sys = System::load(&path).unwrap();
     let outcome = cosim::run(&mut sys, None, None).unwrap();
     assert!(outcome.error.is_none(), "{:?}", outcome.error);
@@ -22,7 +22,9 @@ fn paper_mission_through_fmi_equals_the_direct_run() {
     assert_eq!(reference.len(), outcome.trace.rows.len());
 
     let mut worst = (0.0f64, String::new());
-    for (j, name) in direct::COLUMNS.iter().enumerate() {
+    let columns = direct::columns();
+    assert_eq!(columns.len(), 28, "{columns:?}");
+    for (j, name) in columns.iter().enumerate() {
         let c = outcome.trace.column(name).unwrap_or_else(|| panic!("column {name} recorded"));
         for (a, b) in outcome.trace.rows.iter().zip(&reference) {
             let d = (a[c] - b[j]).abs();
@@ -47,7 +49,7 @@ fn paper_mission_through_fmi_equals_the_direct_run() {
 
 #[test]
 fn ordering_follows_model_structure() {
-    let (path, _dir) = common::system_file("order", common::PAPER);
+    let (path, _dir) = common::system_file("order", &common::paper());
     let sys = System::load(&path).unwrap();
     let plan = master::schedule::plan(&sys).unwrap();
     // plant outputs (no feedthrough) go first, then the autopilot's τ
@@ -56,4 +58,18 @@ fn ordering_follows_model_structure() {
     assert_eq!(plan[0].src_vrs.len(), 12);
     assert_eq!(sys.fmus[plan[1].src].name, "autopilot");
     assert_eq!(plan[1].src_vrs.len(), 3);
+}
+
+#[test]
+fn each_estimate_names_a_real_parameter_of_the_plant_and_an_output_of_the_autopilot() {
+    use model_description::{Causality, Interface};
+    let plant = fmu_plant::fmu::GannetPlantFmu::VARIABLES;
+    let autopilot = fmu_autopilot::fmu::MracAutopilotFmu::VARIABLES;
+    for (est, param) in fmu_autopilot::fmu::ESTIMATES.iter().zip(fmu_autopilot::fmu::ESTIMATED_PLANT_PARAMETERS) {
+        assert!(plant.iter().any(|v| v.name == param && v.causality == Causality::Parameter), "{param}");
+        assert!(autopilot.iter().any(|v| v.name == *est && v.causality == Causality::Output), "{est}");
+    }
+    for tau in fmu_autopilot::fmu::COMMANDS {
+        assert!(plant.iter().any(|v| v.name == tau && v.causality == Causality::Input), "{tau}");
+    }
 }

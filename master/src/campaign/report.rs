@@ -11,8 +11,8 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The estimates whose final error (final − true) a row reports.
-pub const ESTIMATES: [&str; 6] = ["m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"];
-const TAUS: [&str; 3] = ["tau_X", "tau_Z", "tau_N"];
+pub use fmu_autopilot::fmu::ESTIMATES;
+use fmu_autopilot::fmu::COMMANDS as TAUS;
 
 /// One run: what was drawn and how the mission went.
 #[derive(Debug, Clone, PartialEq)]
