@@ -76,16 +76,34 @@ pub fn read_mission(path: &Path, ports_of: impl Fn(&str) -> Option<Vec<Port>>) -
                 if connections.iter().any(|c| &c.2 == b && c.3 == input.name) {
                     continue;
                 }
-                for (a, _, aports, _) in &instances {
-                    if a != b && aports.iter().any(|p| !p.input && p.name == input.name && p.ty == input.ty) {
-                        connections.push((a.clone(), input.name.to_string(), b.clone(), input.name.to_string()));
+                // the engine's rule (cosim/src/system.rs): one source, or
+                // none; several are refused
+                let sources: Vec<&String> = instances
+                    .iter()
+                    .filter(|(a, _, aports, _)| a != b && aports.iter().any(|p| !p.input && p.name == input.name && p.ty == input.ty))
+                    .map(|(a, ..)| a)
+                    .collect();
+                match sources.as_slice() {
+                    [] => {}
+                    [a] => connections.push(((*a).clone(), input.name.to_string(), b.clone(), input.name.to_string())),
+                    many => {
+                        let who: Vec<&str> = many.iter().map(|a| a.as_str()).collect();
+                        return Err(format!(
+                            "{}: connect_by_name: input `{b}.{}` matches outputs of several instances ({}); connect it explicitly",
+                            path.display(), input.name, who.join(", ")
+                        ));
                     }
                 }
             }
         }
     }
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "system".into());
-    Ok(Mission { name, start_time: num("start_time", 0.0), stop_time: num("stop_time", 1.0), step: num("step", 0.01), instances, connections })
+    // as the engine: stop_time and step are required, start_time is 0 by default
+    let required = |k: &str| {
+        ex.get(k).and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
+            .ok_or(format!("{}: [experiment] has no number `{k}`", path.display()))
+    };
+    Ok(Mission { name, start_time: num("start_time", 0.0), stop_time: required("stop_time")?, step: required("step")?, instances, connections })
 }
 
 // ---- SSP 1.0 ---------------------------------------------------------------

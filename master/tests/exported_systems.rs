@@ -1,0 +1,121 @@
+//! The system files packaging writes for other masters mean the run this
+//! engine makes: the connections and parameter bindings of
+//! `dist/PaperMission.ssp` (SSP 1.0) and `dist/OspSystemStructure.xml`
+//! (Open Simulation Platform) are those the engine resolves from
+//! `missions/paper.toml`, by-name connections included.
+
+mod common;
+
+use cosim::fmu::Value;
+use master::system::System;
+use quick_xml::events::Event;
+use std::collections::BTreeSet;
+use std::io::Read;
+
+type Connections = BTreeSet<(String, String, String, String)>;
+type Bindings = BTreeSet<(String, String, String)>;
+
+/// (connections, parameter bindings) as the engine resolves the mission.
+fn engine() -> (Connections, Bindings) {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../missions/paper.toml");
+    let _ = common::dist();
+    let sys = System::load(&path).unwrap();
+    let name = |i: usize| sys.fmus[i].name.clone();
+    let connections = sys
+        .connections
+        .iter()
+        .map(|c| (name(c.from.fmu), c.from.var.name.clone(), name(c.to.fmu), c.to.var.name.clone()))
+        .collect();
+    let bindings = sys
+        .parameters
+        .iter()
+        .map(|(p, v)| {
+            let text = match v {
+                Value::Real(x) => format!("{x:?}"),
+                Value::Integer(i) => i.to_string(),
+                Value::Boolean(b) => b.to_string(),
+                Value::String(s) => s.clone(),
+            };
+            (name(p.fmu), p.var.name.clone(), text)
+        })
+        .collect();
+    (connections, bindings)
+}
+
+fn attr(e: &quick_xml::events::BytesStart, key: &str) -> Option<String> {
+    e.attributes().flatten().find(|a| a.key.as_ref() == key.as_bytes()).map(|a| a.unescape_value().unwrap().into_owned())
+}
+
+/// The XML's start and empty elements, in order, with their attributes.
+fn elements(xml: &str) -> Vec<(String, quick_xml::events::BytesStart<'static>)> {
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut out = Vec::new();
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Start(e) | Event::Empty(e) => out.push((String::from_utf8_lossy(e.name().as_ref()).into_owned(), e.into_owned())),
+            Event::Eof => return out,
+            _ => {}
+        }
+    }
+}
+
+fn osp() -> (Connections, Bindings) {
+    let xml = std::fs::read_to_string(common::dist().join("OspSystemStructure.xml")).unwrap();
+    let (mut connections, mut bindings) = (Connections::new(), Bindings::new());
+    let (mut simulator, mut variable, mut ends) = (String::new(), String::new(), Vec::new());
+    for (name, e) in elements(&xml) {
+        match name.as_str() {
+            "Simulator" => simulator = attr(&e, "name").unwrap(),
+            "InitialValue" => variable = attr(&e, "variable").unwrap(),
+            "Real" | "Integer" | "Boolean" | "String" => {
+                bindings.insert((simulator.clone(), variable.clone(), attr(&e, "value").unwrap()));
+            }
+            "VariableConnection" => ends.clear(),
+            "Variable" => {
+                ends.push((attr(&e, "simulator").unwrap(), attr(&e, "name").unwrap()));
+                if let [(a, x), (b, y)] = ends.as_slice() {
+                    connections.insert((a.clone(), x.clone(), b.clone(), y.clone()));
+                }
+            }
+            _ => {}
+        }
+    }
+    (connections, bindings)
+}
+
+fn ssd() -> (Connections, Bindings) {
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(common::dist().join("PaperMission.ssp")).unwrap()).unwrap();
+    let mut xml = String::new();
+    zip.by_name("SystemStructure.ssd").unwrap().read_to_string(&mut xml).unwrap();
+    let (mut connections, mut bindings) = (Connections::new(), Bindings::new());
+    let mut parameter = String::new();
+    for (name, e) in elements(&xml) {
+        match name.as_str() {
+            "ssd:Connection" => {
+                let a = |k| attr(&e, k).unwrap();
+                connections.insert((a("startElement"), a("startConnector"), a("endElement"), a("endConnector")));
+            }
+            "ssv:Parameter" => parameter = attr(&e, "name").unwrap(),
+            "ssv:Real" | "ssv:Integer" | "ssv:Boolean" | "ssv:String" => {
+                let (inst, var) = parameter.split_once('.').unwrap();
+                bindings.insert((inst.to_string(), var.to_string(), attr(&e, "value").unwrap()));
+            }
+            _ => {}
+        }
+    }
+    (connections, bindings)
+}
+
+#[test]
+fn the_osp_system_structure_connects_and_binds_what_the_engine_does() {
+    let (connections, bindings) = engine();
+    assert_eq!(connections.len(), 15, "{connections:?}");
+    assert!(!bindings.is_empty());
+    assert_eq!(osp(), (connections, bindings));
+}
+
+#[test]
+fn the_ssp_connects_and_binds_what_the_engine_does() {
+    let (connections, bindings) = engine();
+    assert_eq!(ssd(), (connections, bindings));
+}
