@@ -4,7 +4,8 @@
 //! the application (`master/`, binary `gannet-master`) adds the mission
 //! summary, the plots and the campaigns.
 //!
-//! * [`system`]: the TOML system description, checked against the FMUs;
+//! * [`system`]: a system file (read and resolved by the `system_format`
+//!   crate, as packaging reads it) with its FMUs loaded;
 //! * [`fmu`]: one FMU instance, variables by name (Co-Simulation, or Model
 //!   Exchange integrated here);
 //! * [`schedule`]: the order of the transfers (feedthrough, algebraic loops);
@@ -18,7 +19,7 @@ pub mod capture;
 pub mod fmu;
 pub mod record;
 pub mod schedule;
-pub mod source;
+pub use system_format::source;
 pub mod stepping;
 pub mod system;
 

@@ -8,13 +8,15 @@
 //! * [`fmi2`] and [`fmi3`] are the FMI 2.0 and FMI 3.0 bindings
 //!   (Co-Simulation, and Model Exchange for a model with continuous
 //!   states): the C types and the [`export_fmi2!`] / [`export_fmi3!`]
-//!   macros that a model's `cdylib` crate invokes once each. With `ffi`,
-//!   the helpers they share, they hold the only `unsafe` code of the
-//!   project.
+//!   macros that a model's `cdylib` crate invokes once each. Every
+//!   generated function converts its pointers with [`ffi`] and calls the
+//!   instance through the FFI-side [`ffi::Handle`]; together they hold the
+//!   only `unsafe` code of the project.
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
-mod ffi;
+#[doc(hidden)]
+pub mod ffi;
 pub mod fmi2;
 pub mod fmi3;
 pub mod instance;

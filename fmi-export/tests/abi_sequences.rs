@@ -7,9 +7,7 @@
 
 mod support;
 
-use fmi_export::fmi2::abi;
 use fmi_export::fmi2::types::*;
-use fmi_export::FmuModel;
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
 use model_description::{Access, Interface};
@@ -90,13 +88,22 @@ fn real_vrs<M: Interface>() -> Vec<u32> {
     v
 }
 
-fn run_sequence<M: FmuModel>(ops: &[Op]) -> Result<(), TestCaseError> {
+/// The generated FMI 2.0 functions of `$model`, unexported, in module
+/// `$module`, with a `run_sequence` that calls them.
+macro_rules! sequences_of {
+    ($module:ident, $model:ty) => {
+        mod $module {
+            use super::*;
+            type M = $model;
+            fmi_export::fmi2_functions!($model);
+
+pub fn run_sequence(ops: &[Op]) -> Result<(), TestCaseError> {
     let funcs = callbacks();
     let name = CString::new("seq").unwrap();
     let guid = CString::new(model_description::guid::<M>()).unwrap();
     let vrs = real_vrs::<M>();
     // SAFETY: valid C strings and callbacks that outlive the instance.
-    let c = unsafe { abi::instantiate::<M>(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), &funcs, 0, 0) };
+    let c = unsafe { fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), &funcs, 0, 0) };
     prop_assert!(!c.is_null());
     let mut states: Vec<Fmi2FmuState> = Vec::new();
     for op in ops {
@@ -106,30 +113,30 @@ fn run_sequence<M: FmuModel>(ops: &[Op]) -> Result<(), TestCaseError> {
         // have the lengths passed, or are NULL where the test says so.
         let status = unsafe {
             match op {
-                Op::Setup(start) => abi::setup_experiment::<M>(c, 0, 0.0, *start, 0, 0.0),
-                Op::Enter => abi::simple_call::<M>(c, "enter", |i| i.enter_initialization_mode()),
-                Op::Exit => abi::simple_call::<M>(c, "exit", |i| i.exit_initialization_mode()),
-                Op::Terminate => abi::simple_call::<M>(c, "terminate", |i| i.terminate()),
-                Op::Reset => abi::simple_call::<M>(c, "reset", |i| i.reset()),
+                Op::Setup(start) => fmi2SetupExperiment(c, 0, 0.0, *start, 0, 0.0),
+                Op::Enter => fmi2EnterInitializationMode(c),
+                Op::Exit => fmi2ExitInitializationMode(c),
+                Op::Terminate => fmi2Terminate(c),
+                Op::Reset => fmi2Reset(c),
                 Op::Step { own_time, t, h } => {
                     let mut now = 0.0;
-                    abi::get_status_value::<M, f64>(c, "time", FMI2_LAST_SUCCESSFUL_TIME, &mut now, |i, _| Some(i.time()));
+                    fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, &mut now);
                     illegal = !(h.is_finite() && *h > 0.0) || (!own_time && !t.is_finite());
-                    abi::do_step::<M>(c, if *own_time { now } else { *t }, *h, 1)
+                    fmi2DoStep(c, if *own_time { now } else { *t }, *h, 1)
                 }
                 Op::SetReal { picks, values, null } => {
                     let chosen: Vec<u32> = picks.iter().map(|p| vrs[p % vrs.len()]).collect();
                     let vals = &values[..chosen.len()];
                     illegal = (*null && !chosen.is_empty()) || chosen.contains(&9999) || vals.iter().any(|v| !v.is_finite());
                     let ptr = if *null { std::ptr::null() } else { chosen.as_ptr() };
-                    abi::set_real::<M>(c, ptr, chosen.len(), vals.as_ptr())
+                    fmi2SetReal(c, ptr, chosen.len(), vals.as_ptr())
                 }
                 Op::GetReal { picks, null } => {
                     let chosen: Vec<u32> = picks.iter().map(|p| vrs[p % vrs.len()]).collect();
                     let mut out = vec![0.0; chosen.len()];
                     illegal = (*null && !chosen.is_empty()) || chosen.contains(&9999);
                     let ptr = if *null { std::ptr::null() } else { chosen.as_ptr() };
-                    let s = abi::get_real::<M>(c, ptr, chosen.len(), out.as_mut_ptr());
+                    let s = fmi2GetReal(c, ptr, chosen.len(), out.as_mut_ptr());
                     if s == FMI2_OK {
                         prop_assert!(out.iter().all(|v| v.is_finite()), "non-finite output {out:?}");
                     }
@@ -137,25 +144,25 @@ fn run_sequence<M: FmuModel>(ops: &[Op]) -> Result<(), TestCaseError> {
                 }
                 Op::GetState => {
                     let mut s: Fmi2FmuState = std::ptr::null_mut();
-                    let r = abi::get_fmu_state::<M>(c, &mut s);
+                    let r = fmi2GetFMUstate(c, &mut s);
                     if r == FMI2_OK {
                         states.push(s);
                     }
                     r
                 }
-                Op::SetState(i) if !states.is_empty() => abi::set_fmu_state::<M>(c, states[i % states.len()]),
+                Op::SetState(i) if !states.is_empty() => fmi2SetFMUstate(c, states[i % states.len()]),
                 Op::FreeState(i) if !states.is_empty() => {
                     let mut s = states.remove(i % states.len());
-                    abi::free_fmu_state::<M>(c, &mut s)
+                    fmi2FreeFMUstate(c, &mut s)
                 }
                 Op::SerializeRoundTrip(i) if !states.is_empty() => {
                     let s = states[i % states.len()];
                     let mut size = 0usize;
-                    prop_assert_eq!(abi::serialized_fmu_state_size::<M>(c, s, &mut size), FMI2_OK);
+                    prop_assert_eq!(fmi2SerializedFMUstateSize(c, s, &mut size), FMI2_OK);
                     let mut buf = vec![0 as c_char; size];
-                    prop_assert_eq!(abi::serialize_fmu_state::<M>(c, s, buf.as_mut_ptr(), size), FMI2_OK);
+                    prop_assert_eq!(fmi2SerializeFMUstate(c, s, buf.as_mut_ptr(), size), FMI2_OK);
                     let mut back: Fmi2FmuState = std::ptr::null_mut();
-                    let r = abi::deserialize_fmu_state::<M>(c, buf.as_ptr(), size, &mut back);
+                    let r = fmi2DeSerializeFMUstate(c, buf.as_ptr(), size, &mut back);
                     prop_assert_eq!(r, FMI2_OK);
                     states.push(back);
                     r
@@ -173,9 +180,15 @@ fn run_sequence<M: FmuModel>(ops: &[Op]) -> Result<(), TestCaseError> {
         prop_assert_eq!(support::panics(), 0, "a panic in {:?}", op);
     }
     // SAFETY: `c` is live; freeing it frees the states it still holds.
-    unsafe { abi::free_instance::<M>(c) };
+    unsafe { fmi2FreeInstance(c) };
     Ok(())
 }
+        }
+    };
+}
+
+sequences_of!(plant, GannetPlantFmu);
+sequences_of!(autopilot, MracAutopilotFmu);
 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
@@ -183,12 +196,12 @@ proptest! {
     #[test]
     fn plant_random_sequences(ops in prop::collection::vec(op(), 1..150)) {
         support::install_panic_counter();
-        run_sequence::<GannetPlantFmu>(&ops)?;
+        plant::run_sequence(&ops)?;
     }
 
     #[test]
     fn autopilot_random_sequences(ops in prop::collection::vec(op(), 1..150)) {
         support::install_panic_counter();
-        run_sequence::<MracAutopilotFmu>(&ops)?;
+        autopilot::run_sequence(&ops)?;
     }
 }

@@ -7,9 +7,8 @@
 
 mod support;
 
-use fmi_export::fmi3::abi;
 use fmi_export::fmi3::types::*;
-use fmi_export::{FmuModel, Kind};
+use fmi_export::Kind;
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
 use model_description::{Access, Interface};
@@ -83,14 +82,26 @@ fn float_vrs<M: Interface>() -> Vec<u32> {
     v
 }
 
-fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError> {
+/// The generated FMI 3.0 functions of `$model`, unexported, in module
+/// `$module`, with a `run_sequence` that calls them.
+macro_rules! sequences_of {
+    ($module:ident, $model:ty) => {
+        mod $module {
+            use super::*;
+            type M = $model;
+            fmi_export::fmi3_functions!($model);
+
+pub fn run_sequence(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError> {
     let name = CString::new("seq3").unwrap();
     let token = CString::new(model_description::guid::<M>()).unwrap();
     let vrs = float_vrs::<M>();
     let n_states = M::STATES.len();
     // SAFETY: valid C strings and a logger that outlives the instance.
     let c = unsafe {
-        abi::instantiate::<M>(kind, "instantiate", name.as_ptr(), token.as_ptr(), std::ptr::null(), 0, None, std::ptr::null_mut(), Some(count_logger))
+        match kind {
+            Kind::ModelExchange => fmi3InstantiateModelExchange(name.as_ptr(), token.as_ptr(), std::ptr::null(), 0, 0, std::ptr::null_mut(), Some(count_logger)),
+            Kind::CoSimulation => fmi3InstantiateCoSimulation(name.as_ptr(), token.as_ptr(), std::ptr::null(), 0, 0, 0, 0, std::ptr::null(), 0, std::ptr::null_mut(), Some(count_logger), None),
+        }
     };
     prop_assert!(!c.is_null());
     let mut states: Vec<Fmi3FmuState> = Vec::new();
@@ -101,21 +112,21 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
         // have at least the lengths passed.
         let status = unsafe {
             match op {
-                Op::Enter(start) => abi::enter_initialization_mode::<M>(c, *start, 0, 0.0),
-                Op::Exit => abi::simple_call::<M>(c, "exit", |i| i.exit_initialization_mode()),
-                Op::Terminate => abi::simple_call::<M>(c, "terminate", |i| i.terminate()),
-                Op::Reset => abi::simple_call::<M>(c, "reset", |i| i.reset()),
+                Op::Enter(start) => fmi3EnterInitializationMode(c, 0, 0.0, *start, 0, 0.0),
+                Op::Exit => fmi3ExitInitializationMode(c),
+                Op::Terminate => fmi3Terminate(c),
+                Op::Reset => fmi3Reset(c),
                 Op::Step { own_time, t, h } => {
                     let mut now = [0.0];
-                    let _ = abi::get_float64::<M>(c, [0u32].as_ptr(), 1, now.as_mut_ptr(), 1);
+                    let _ = fmi3GetFloat64(c, [0u32].as_ptr(), 1, now.as_mut_ptr(), 1);
                     let (mut a, mut b, mut e, mut last) = (0u8, 0u8, 0u8, 0.0);
                     illegal = kind == Kind::ModelExchange || !(h.is_finite() && *h > 0.0) || (!own_time && !t.is_finite());
-                    abi::do_step::<M>(c, if *own_time { now[0] } else { *t }, *h, &mut a, &mut b, &mut e, &mut last)
+                    fmi3DoStep(c, if *own_time { now[0] } else { *t }, *h, 1, &mut a, &mut b, &mut e, &mut last)
                 }
                 Op::UpdateDiscrete => {
                     let (mut a, mut b, mut d, mut e, mut f, mut g) = (9u8, 9u8, 9u8, 9u8, 9u8, -1.0);
                     illegal = kind == Kind::CoSimulation;
-                    let s = abi::update_discrete_states::<M>(c, &mut a, &mut b, &mut d, &mut e, &mut f, &mut g);
+                    let s = fmi3UpdateDiscreteStates(c, &mut a, &mut b, &mut d, &mut e, &mut f, &mut g);
                     if s == FMI3_OK {
                         prop_assert_eq!((a, b, d, e, f), (0, 0, 0, 0, 0), "no events, no discrete states");
                     }
@@ -123,15 +134,15 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
                 }
                 Op::EnterContinuousTime => {
                     illegal = kind == Kind::CoSimulation;
-                    abi::simple_call::<M>(c, "ct", |i| i.enter_continuous_time_mode())
+                    fmi3EnterContinuousTimeMode(c)
                 }
                 Op::EnterEvent => {
                     illegal = kind == Kind::CoSimulation;
-                    abi::simple_call::<M>(c, "event", |i| i.enter_event_mode())
+                    fmi3EnterEventMode(c)
                 }
                 Op::SetTime(t) => {
                     illegal = kind == Kind::CoSimulation || !t.is_finite();
-                    abi::set_time::<M>(c, *t)
+                    fmi3SetTime(c, *t)
                 }
                 Op::SetStates { n, bad } => {
                     let mut x = vec![0.1; *n];
@@ -139,12 +150,12 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
                         x[0] = f64::NAN;
                     }
                     illegal = kind == Kind::CoSimulation || *n != n_states || (*bad && *n > 0);
-                    abi::vector_in::<M>(c, "setStates", x.as_ptr(), x.len(), |i, x| i.set_continuous_states(x))
+                    fmi3SetContinuousStates(c, x.as_ptr(), x.len())
                 }
                 Op::GetDerivatives(n) => {
                     let mut dx = vec![0.0; *n];
                     illegal = kind == Kind::CoSimulation || *n != n_states;
-                    let s = abi::vector_out::<M>(c, "derivatives", dx.as_mut_ptr(), dx.len(), |i, dx| i.get_derivatives(dx));
+                    let s = fmi3GetContinuousStateDerivatives(c, dx.as_mut_ptr(), dx.len());
                     if s == FMI3_OK {
                         prop_assert!(dx.iter().all(|v| v.is_finite()), "non-finite derivative {dx:?}");
                     }
@@ -156,14 +167,14 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
                     let vals = &values[..n_values.min(values.len())];
                     let generated = |vr: &u32| *vr == 0 || *vr == 9999 || M::STATES.iter().any(|s| s.derivative_vr == *vr);
                     illegal = *extra || chosen.iter().any(generated) || vals.iter().any(|v| !v.is_finite());
-                    abi::set_float64::<M>(c, chosen.as_ptr(), chosen.len(), vals.as_ptr(), n_values)
+                    fmi3SetFloat64(c, chosen.as_ptr(), chosen.len(), vals.as_ptr(), n_values)
                 }
                 Op::GetFloat64 { picks, extra } => {
                     let chosen: Vec<u32> = picks.iter().map(|p| vrs[p % vrs.len()]).collect();
                     let n_values = chosen.len() + *extra as usize;
                     let mut out = vec![0.0; n_values];
                     illegal = *extra || chosen.contains(&9999);
-                    let s = abi::get_float64::<M>(c, chosen.as_ptr(), chosen.len(), out.as_mut_ptr(), n_values);
+                    let s = fmi3GetFloat64(c, chosen.as_ptr(), chosen.len(), out.as_mut_ptr(), n_values);
                     if s == FMI3_OK {
                         prop_assert!(out.iter().all(|v| v.is_finite()), "non-finite output {out:?}");
                     }
@@ -171,21 +182,21 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
                 }
                 Op::GetState => {
                     let mut s: Fmi3FmuState = std::ptr::null_mut();
-                    let r = abi::get_fmu_state::<M>(c, &mut s);
+                    let r = fmi3GetFMUState(c, &mut s);
                     if r == FMI3_OK {
                         states.push(s);
                     }
                     r
                 }
-                Op::SetState(i) if !states.is_empty() => abi::set_fmu_state::<M>(c, states[i % states.len()]),
+                Op::SetState(i) if !states.is_empty() => fmi3SetFMUState(c, states[i % states.len()]),
                 Op::SerializeRoundTrip(i) if !states.is_empty() => {
                     let s = states[i % states.len()];
                     let mut size = 0usize;
-                    prop_assert_eq!(abi::serialized_fmu_state_size::<M>(c, s, &mut size), FMI3_OK);
+                    prop_assert_eq!(fmi3SerializedFMUStateSize(c, s, &mut size), FMI3_OK);
                     let mut buf = vec![0u8; size];
-                    prop_assert_eq!(abi::serialize_fmu_state::<M>(c, s, buf.as_mut_ptr(), size), FMI3_OK);
+                    prop_assert_eq!(fmi3SerializeFMUState(c, s, buf.as_mut_ptr(), size), FMI3_OK);
                     let mut back: Fmi3FmuState = std::ptr::null_mut();
-                    let r = abi::deserialize_fmu_state::<M>(c, buf.as_ptr(), size, &mut back);
+                    let r = fmi3DeserializeFMUState(c, buf.as_ptr(), size, &mut back);
                     prop_assert_eq!(r, FMI3_OK);
                     states.push(back);
                     r
@@ -203,9 +214,15 @@ fn run_sequence<M: FmuModel>(kind: Kind, ops: &[Op]) -> Result<(), TestCaseError
         prop_assert_eq!(support::panics(), 0, "a panic in {:?}", op);
     }
     // SAFETY: `c` is live; freeing it frees the states it still holds.
-    unsafe { abi::free_instance::<M>(c) };
+    unsafe { fmi3FreeInstance(c) };
     Ok(())
 }
+        }
+    };
+}
+
+sequences_of!(plant, GannetPlantFmu);
+sequences_of!(autopilot, MracAutopilotFmu);
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 300, ..ProptestConfig::default() })]
@@ -213,18 +230,18 @@ proptest! {
     #[test]
     fn plant_co_simulation_survives_random_fmi3_sequences(ops in prop::collection::vec(op(), 1..120)) {
         support::install_panic_counter();
-        run_sequence::<GannetPlantFmu>(Kind::CoSimulation, &ops)?;
+        plant::run_sequence(Kind::CoSimulation, &ops)?;
     }
 
     #[test]
     fn plant_model_exchange_survives_random_fmi3_sequences(ops in prop::collection::vec(op(), 1..120)) {
         support::install_panic_counter();
-        run_sequence::<GannetPlantFmu>(Kind::ModelExchange, &ops)?;
+        plant::run_sequence(Kind::ModelExchange, &ops)?;
     }
 
     #[test]
     fn autopilot_survives_random_fmi3_sequences(ops in prop::collection::vec(op(), 1..120)) {
         support::install_panic_counter();
-        run_sequence::<MracAutopilotFmu>(Kind::CoSimulation, &ops)?;
+        autopilot::run_sequence(Kind::CoSimulation, &ops)?;
     }
 }

@@ -299,13 +299,13 @@ fn debug_categories_gate_events_but_never_errors() {
     let (mut i, log) = initialized();
     i.do_step(0.0, 0.1).unwrap();
     assert_eq!(log.count("logEvents"), 0, "logging is off");
-    i.set_debug_logging(true, &["logEvents".into()]).unwrap();
+    i.set_debug_logging(true, &["logEvents"]).unwrap();
     i.do_step(0.1, 0.1).unwrap();
     assert_eq!(log.count("logEvents"), 1);
     i.set_debug_logging(false, &[]).unwrap();
     i.do_step(0.2, 0.1).unwrap();
     assert_eq!(log.count("logEvents"), 1);
-    let r = i.set_debug_logging(true, &["noSuchCategory".into()]);
+    let r = i.set_debug_logging(true, &["noSuchCategory"]);
     assert_eq!(status(&i, r), Status::Error);
     assert!(log.count("logStatusError") >= 1, "errors are logged with logging off");
 }

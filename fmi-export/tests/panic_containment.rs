@@ -1,7 +1,6 @@
 //! A panicking model behind the real C entry points: the call returns
 //! fmi2Error, the instance moves to the error phase, the process lives.
 
-use fmi_export::fmi2::abi;
 use fmi_export::fmi2::types::*;
 use fmi_export::{Events, FmuModel};
 use model_description::{DefaultExperiment, Interface, ModelInfo, Variable};
@@ -35,6 +34,9 @@ impl FmuModel for Panicky {
     }
 }
 
+// The functions `export_fmi2!` would export for `Panicky`, unexported.
+fmi_export::fmi2_functions!(Panicky);
+
 #[test]
 fn a_panic_becomes_fmi2_error_and_the_error_phase() {
     std::panic::set_hook(Box::new(|_| {})); // keep the test output quiet
@@ -43,20 +45,20 @@ fn a_panic_becomes_fmi2_error_and_the_error_phase() {
     // SAFETY: valid C strings; NULL callbacks and resource location are
     // accepted; the component is used and freed below, once.
     unsafe {
-        let c = abi::instantiate::<Panicky>(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0);
+        let c = fmi2Instantiate(name.as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), std::ptr::null(), std::ptr::null(), 0, 0);
         assert!(!c.is_null());
-        assert_eq!(abi::setup_experiment::<Panicky>(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
-        assert_eq!(abi::simple_call::<Panicky>(c, "enter", |i| i.enter_initialization_mode()), FMI2_OK);
-        assert_eq!(abi::simple_call::<Panicky>(c, "exit", |i| i.exit_initialization_mode()), FMI2_OK);
-        assert_eq!(abi::do_step::<Panicky>(c, 0.0, 0.1, 1), FMI2_ERROR);
-        assert_eq!(abi::do_step::<Panicky>(c, 0.0, 0.1, 1), FMI2_ERROR, "error phase: refused, no second panic");
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), FMI2_OK);
+        assert_eq!(fmi2EnterInitializationMode(c), FMI2_OK);
+        assert_eq!(fmi2ExitInitializationMode(c), FMI2_OK);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), FMI2_ERROR);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.1, 1), FMI2_ERROR, "error phase: refused, no second panic");
         let vr = [1u32];
         let mut x = [f64::NAN];
-        assert_eq!(abi::get_real::<Panicky>(c, vr.as_ptr(), 1, x.as_mut_ptr()), FMI2_OK);
+        assert_eq!(fmi2GetReal(c, vr.as_ptr(), 1, x.as_mut_ptr()), FMI2_OK);
         assert_eq!(x[0], 0.0);
-        assert_eq!(abi::get_real::<Panicky>(c, std::ptr::null(), 1, x.as_mut_ptr()), FMI2_ERROR, "NULL array");
-        assert_eq!(abi::do_step::<Panicky>(std::ptr::null_mut(), 0.0, 0.1, 1), FMI2_ERROR, "NULL component");
-        abi::free_instance::<Panicky>(c);
+        assert_eq!(fmi2GetReal(c, std::ptr::null(), 1, x.as_mut_ptr()), FMI2_ERROR, "NULL array");
+        assert_eq!(fmi2DoStep(std::ptr::null_mut(), 0.0, 0.1, 1), FMI2_ERROR, "NULL component");
+        fmi2FreeInstance(c);
     }
     let _ = std::panic::take_hook();
 }

@@ -97,17 +97,17 @@ fn a_run_with_a_refused_parameter_is_recorded_and_the_campaign_goes_on() {
 }
 
 #[test]
-fn campaign_file_errors_name_the_line() {
+fn campaign_file_errors_name_the_line_and_column() {
     let (system, dir) = common::system_file("campaign-errors", &common::paper());
     let sys = system.file_name().unwrap().to_string_lossy().to_string();
     for (body, want) in [
-        ("draws = 0\nseed = 1\n", "campaign.toml:3: draws = 0 must be at least 1"),
-        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.m_x\"\nuniform = [2.0, 1.0]\n", "campaign.toml:7: uniform = [low, high]"),
-        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.m_x\"\nuniform = [1.0, 2.0]\nnormal = [1.0, 1.0]\n", "campaign.toml:6: give exactly one of"),
-        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.mass\"\nvalues = [1.0]\n", "campaign.toml:6: instance `plant` (GannetPlant) has no variable `mass`"),
-        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"boat.m_x\"\nvalues = [1.0]\n", "campaign.toml:6: the mission has no instance `boat`"),
-        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.x\"\nvalues = [1.0]\n", "campaign.toml:6: `plant.x` must be a Real parameter or input"),
-        ("draws = 1\nseed = 1\ncolour = 3\n", "campaign.toml:5: unknown field `colour`"),
+        ("draws = 0\nseed = 1\n", "campaign.toml:3:9: draws = 0 must be at least 1"),
+        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.m_x\"\nuniform = [2.0, 1.0]\n", "campaign.toml:7:11: uniform = [low, high]"),
+        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.m_x\"\nuniform = [1.0, 2.0]\nnormal = [1.0, 1.0]\n", "campaign.toml:6:10: give exactly one of"),
+        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.mass\"\nvalues = [1.0]\n", "campaign.toml:6:10: instance `plant` (GannetPlant) has no variable `mass`"),
+        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"boat.m_x\"\nvalues = [1.0]\n", "campaign.toml:6:10: the mission has no instance `boat`"),
+        ("draws = 1\nseed = 1\n[[vary]]\ntarget = \"plant.x\"\nvalues = [1.0]\n", "campaign.toml:6:10: `plant.x` must be a Real parameter or input"),
+        ("draws = 1\nseed = 1\ncolour = 3\n", "campaign.toml:5:1: unknown field `colour`"),
     ] {
         let path = dir.join("campaign.toml");
         std::fs::write(&path, format!("[campaign]\nsystem = \"{sys}\"\n{body}")).unwrap();

@@ -194,22 +194,13 @@ pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, St
     files.sort();
     let mut written = Vec::new();
     for file in files {
-        let text = fs::read_to_string(&file).map_err(|e| format!("cannot read {}: {e}", file.display()))?;
-        let mut doc: toml::Table = text.parse().map_err(|e| format!("{}: {e}", file.display()))?;
-        let mut all_here = true;
-        for (_, inst) in doc.get_mut("instances").and_then(|v| v.as_table_mut()).into_iter().flatten() {
-            let Some(fmu) = inst.get_mut("fmu") else { continue };
-            let name = fmu.as_str().and_then(|s| Path::new(s).file_name()).map(|f| f.to_string_lossy().into_owned());
-            match name {
-                Some(name) if out.join(&name).exists() => *fmu = toml::Value::String(name),
-                _ => all_here = false,
-            }
-        }
-        if !all_here {
+        let (system, text) = system_format::SystemFile::read(&file).map_err(|e| e.to_string())?;
+        let beside = |fmu: &str| Path::new(fmu).file_name().map(|f| f.to_string_lossy().into_owned());
+        if !system.instances.values().all(|i| beside(i.fmu.get_ref()).is_some_and(|n| out.join(n).exists())) {
             continue;
         }
         let name = file.file_name().expect("a file").to_string_lossy().into_owned();
-        let body = toml::to_string(&doc).map_err(|e| format!("{}: {e}", file.display()))?;
+        let body = system.with_fmu_paths(&text, beside);
         let header = format!(
             "# Written by packaging from missions/{name}, with the FMU paths relative\n\
              # to this folder: `./gannet-master run {name}` runs it here.\n\n"
@@ -229,7 +220,7 @@ pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result
     })?;
     let ssd = system_files::ssd(&mission)?;
     let mut files = vec![("SystemStructure.ssd".to_string(), ssd.into_bytes())];
-    for (_, file, _, _) in &mission.instances {
+    for file in &mission.files {
         let fmu = out.join(file);
         let data = fs::read(&fmu).map_err(|e| format!("cannot read {}: {e}", fmu.display()))?;
         files.push((format!("resources/{file}"), data));

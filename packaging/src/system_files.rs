@@ -2,108 +2,105 @@
 //! the Rust master runs (`missions/paper.toml`): an SSP 1.0 archive
 //! (`SystemStructure.ssd` with both FMUs, their connectors, parameters and
 //! connections) and an Open Simulation Platform `OspSystemStructure.xml`.
-//! Connections by name are resolved from the variable tables.
+//! The file is read and resolved by `system_format`, as the engine reads
+//! it, against the FMUs' variable tables; the writers take that resolved
+//! system.
 
-use model_description::{Access, Causality, Interface};
+use model_description::{Access, Interface};
 use serde::Serialize;
-use std::collections::BTreeMap;
 use std::path::Path;
+use system_format::{resolve, Causality, Model, Resolved, Source, SystemFile, Value, Var, VarType};
 
-/// A variable of an FMU as a connector: name, direction, type.
+/// A variable of an FMU, as the system file names it.
 #[derive(Debug, Clone)]
 pub struct Port {
     pub name: &'static str,
-    pub input: bool,
-    pub ty: &'static str,
+    pub causality: Causality,
+    pub ty: VarType,
 }
 
+impl Var for Port {
+    fn name(&self) -> &str {
+        self.name
+    }
+    fn ty(&self) -> VarType {
+        self.ty
+    }
+    fn causality(&self) -> Causality {
+        self.causality
+    }
+}
+
+/// Every variable of a model's table.
 pub fn ports<M: Interface>() -> Vec<Port> {
+    use model_description::Causality as C;
     M::VARIABLES
         .iter()
-        .filter(|v| matches!(v.causality, Causality::Input | Causality::Output))
         .map(|v| Port {
             name: v.name,
-            input: v.causality == Causality::Input,
+            causality: match v.causality {
+                C::Parameter => Causality::Parameter,
+                C::CalculatedParameter => Causality::CalculatedParameter,
+                C::Input => Causality::Input,
+                C::Output => Causality::Output,
+                C::Local => Causality::Local,
+            },
             ty: match v.access {
-                Access::Real { .. } => "Real",
-                Access::Integer { .. } => "Integer",
-                Access::Boolean { .. } => "Boolean",
-                Access::String { .. } => "String",
+                Access::Real { .. } => VarType::Real,
+                Access::Integer { .. } => VarType::Integer,
+                Access::Boolean { .. } => VarType::Boolean,
+                Access::String { .. } => VarType::String,
             },
         })
         .collect()
 }
 
-/// The mission as read from the system file, with connections resolved.
+/// The mission as the engine reads it (`system_format`), with the FMU
+/// file of each instance and its variables.
 pub struct Mission {
     pub name: String,
-    pub start_time: f64,
-    pub stop_time: f64,
-    pub step: f64,
-    /// (instance, FMU file name, its ports, parameters)
-    pub instances: Vec<(String, String, Vec<Port>, BTreeMap<String, toml::Value>)>,
-    /// (from instance, from variable, to instance, to variable)
-    pub connections: Vec<(String, String, String, String)>,
+    pub system: Resolved,
+    /// The FMU file name of each instance.
+    pub files: Vec<String>,
+    pub ports: Vec<Vec<Port>>,
 }
 
-/// Read a system file; `ports_of` gives the ports of an FMU file name.
+impl Mission {
+    fn port(&self, p: system_format::Port) -> &Port {
+        &self.ports[p.instance][p.var]
+    }
+
+    /// (from instance, from variable, to instance, to variable)
+    pub fn connections(&self) -> impl Iterator<Item = (&str, &str, &str, &str)> + '_ {
+        let names = &self.system.instances;
+        self.system.connections.iter().map(move |&(a, b)| {
+            (names[a.instance].as_str(), self.port(a).name, names[b.instance].as_str(), self.port(b).name)
+        })
+    }
+
+    /// The parameter values of instance `i`: (variable, value).
+    pub fn parameters(&self, i: usize) -> impl Iterator<Item = (&str, &Value)> + '_ {
+        self.system.parameters.iter().filter(move |(p, _)| p.instance == i).map(|(p, v)| (self.port(*p).name, v))
+    }
+}
+
+/// Read a system file with the engine's rules; `ports_of` gives the
+/// variables of an FMU file name.
 pub fn read_mission(path: &Path, ports_of: impl Fn(&str) -> Option<Vec<Port>>) -> Result<Mission, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let doc: toml::Table = text.parse().map_err(|e| format!("{}: {e}", path.display()))?;
-    let ex = doc.get("experiment").and_then(|v| v.as_table()).ok_or(format!("{}: no [experiment]", path.display()))?;
-    let num = |k: &str, d: f64| ex.get(k).and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64))).unwrap_or(d);
-    let mut instances = Vec::new();
-    for (name, inst) in doc.get("instances").and_then(|v| v.as_table()).into_iter().flatten() {
-        let fmu = inst.get("fmu").and_then(|v| v.as_str()).ok_or(format!("{}: instance `{name}` has no fmu", path.display()))?;
-        let file = Path::new(fmu).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        let ports = ports_of(&file).ok_or(format!("{}: `{file}` is not one of the FMUs packaging builds", path.display()))?;
-        let params = inst.get("parameters").and_then(|v| v.as_table()).cloned().unwrap_or_default();
-        instances.push((name.clone(), file, ports, params.into_iter().collect()));
+    let (file, text) = SystemFile::read(path).map_err(|e| e.to_string())?;
+    let src = Source { path, text: &text };
+    let mut files = Vec::new();
+    let mut ports = Vec::new();
+    for spec in file.instance_specs(&src).map_err(|e| e.to_string())? {
+        let name = Path::new(&spec.fmu).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+        let p = ports_of(&name).ok_or(format!("{}: `{name}` is not one of the FMUs packaging builds", spec.fmu_at))?;
+        files.push(name);
+        ports.push(p);
     }
-    let mut connections = Vec::new();
-    for c in doc.get("connection").and_then(|v| v.as_array()).into_iter().flatten() {
-        let end = |k: &str| -> Result<(String, String), String> {
-            let s = c.get(k).and_then(|v| v.as_str()).ok_or(format!("{}: connection without `{k}`", path.display()))?;
-            let (i, v) = s.split_once('.').ok_or(format!("{}: `{s}` is not instance.variable", path.display()))?;
-            Ok((i.to_string(), v.to_string()))
-        };
-        let ((fi, fv), (ti, tv)) = (end("from")?, end("to")?);
-        connections.push((fi, fv, ti, tv));
-    }
-    if ex.get("connect_by_name").and_then(|v| v.as_bool()).unwrap_or(false) {
-        for (b, _, bports, _) in &instances {
-            for input in bports.iter().filter(|p| p.input) {
-                if connections.iter().any(|c| &c.2 == b && c.3 == input.name) {
-                    continue;
-                }
-                // the engine's rule (cosim/src/system.rs): one source, or
-                // none; several are refused
-                let sources: Vec<&String> = instances
-                    .iter()
-                    .filter(|(a, _, aports, _)| a != b && aports.iter().any(|p| !p.input && p.name == input.name && p.ty == input.ty))
-                    .map(|(a, ..)| a)
-                    .collect();
-                match sources.as_slice() {
-                    [] => {}
-                    [a] => connections.push(((*a).clone(), input.name.to_string(), b.clone(), input.name.to_string())),
-                    many => {
-                        let who: Vec<&str> = many.iter().map(|a| a.as_str()).collect();
-                        return Err(format!(
-                            "{}: connect_by_name: input `{b}.{}` matches outputs of several instances ({}); connect it explicitly",
-                            path.display(), input.name, who.join(", ")
-                        ));
-                    }
-                }
-            }
-        }
-    }
+    let models: Vec<Model<'_, Port>> = files.iter().zip(&ports).map(|(f, p)| Model { model_name: f, vars: p }).collect();
+    let system = resolve(&file, &src, &models).map_err(|e| e.to_string())?;
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "system".into());
-    // as the engine: stop_time and step are required, start_time is 0 by default
-    let required = |k: &str| {
-        ex.get(k).and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)))
-            .ok_or(format!("{}: [experiment] has no number `{k}`", path.display()))
-    };
-    Ok(Mission { name, start_time: num("start_time", 0.0), stop_time: required("stop_time")?, step: required("step")?, instances, connections })
+    Ok(Mission { name, system, files, ports })
 }
 
 // ---- SSP 1.0 ---------------------------------------------------------------
@@ -279,43 +276,49 @@ struct DefaultExperiment {
 
 /// `SystemStructure.ssd` of the mission; FMUs under `resources/`.
 pub fn ssd(m: &Mission) -> Result<String, String> {
+    let connected: Vec<(&str, &str)> = m.connections().map(|(_, _, b, bv)| (b, bv)).collect();
     let components = m
+        .system
         .instances
         .iter()
-        .map(|(name, file, ports, params)| {
-            let parameters: Vec<Parameter> = params
-                .iter()
-                .filter_map(|(k, v)| {
-                    let value = match v {
-                        toml::Value::Float(x) => ParameterValue::Real { value: *x },
-                        toml::Value::Integer(i) => ParameterValue::Integer { value: *i },
-                        toml::Value::Boolean(b) => ParameterValue::Boolean { value: *b },
-                        toml::Value::String(s) => ParameterValue::String { value: s.clone() },
-                        _ => return None,
-                    };
-                    Some(Parameter { name: format!("{name}.{k}"), value })
+        .enumerate()
+        .map(|(i, name)| {
+            let parameters: Vec<Parameter> = m
+                .parameters(i)
+                .map(|(k, v)| Parameter {
+                    name: format!("{name}.{k}"),
+                    value: match v {
+                        Value::Real(x) => ParameterValue::Real { value: *x },
+                        Value::Integer(n) => ParameterValue::Integer { value: i64::from(*n) },
+                        Value::Boolean(b) => ParameterValue::Boolean { value: *b },
+                        Value::String(s) => ParameterValue::String { value: s.clone() },
+                    },
                 })
                 .collect();
             Component {
                 name: name.clone(),
                 kind: "application/x-fmu-sharedlibrary",
-                source: format!("resources/{file}"),
+                source: format!("resources/{}", m.files[i]),
                 // Every output, but only the inputs that are connected: fmpy
-                        // 0.3.32 wires an unconnected input connector to the source of
-                        // the input listed before it (FMPy issue #690); SSP lets a
-                        // component declare a subset of its variables.
+                // 0.3.32 wires an unconnected input connector to the source of
+                // the input listed before it (FMPy issue #690); SSP lets a
+                // component declare a subset of its variables.
                 connectors: Connectors {
-                    connectors: ports
+                    connectors: m.ports[i]
                         .iter()
-                        .filter(|p| !p.input || m.connections.iter().any(|c| &c.2 == name && c.3 == p.name))
+                        .filter(|p| match p.causality {
+                            Causality::Output => true,
+                            Causality::Input => connected.contains(&(name.as_str(), p.name)),
+                            _ => false,
+                        })
                         .map(|p| Connector {
                             name: p.name,
-                            kind: if p.input { "input" } else { "output" },
+                            kind: if p.causality == Causality::Input { "input" } else { "output" },
                             ty: match p.ty {
-                                "Real" => TypeTag::Real,
-                                "Integer" => TypeTag::Integer,
-                                "Boolean" => TypeTag::Boolean,
-                                _ => TypeTag::String,
+                                VarType::Real => TypeTag::Real,
+                                VarType::Integer => TypeTag::Integer,
+                                VarType::Boolean => TypeTag::Boolean,
+                                VarType::String => TypeTag::String,
                             },
                         })
                         .collect(),
@@ -341,18 +344,17 @@ pub fn ssd(m: &Mission) -> Result<String, String> {
             elements: Elements { components },
             connections: Connections {
                 connections: m
-                    .connections
-                    .iter()
+                    .connections()
                     .map(|(a, av, b, bv)| Connection {
-                        start_element: a.clone(),
-                        start_connector: av.clone(),
-                        end_element: b.clone(),
-                        end_connector: bv.clone(),
+                        start_element: a.to_string(),
+                        start_connector: av.to_string(),
+                        end_element: b.to_string(),
+                        end_connector: bv.to_string(),
                     })
                     .collect(),
             },
         },
-        default_experiment: DefaultExperiment { start_time: m.start_time, stop_time: m.stop_time },
+        default_experiment: DefaultExperiment { start_time: m.system.start_time, stop_time: m.system.stop_time },
     })
 }
 
@@ -451,46 +453,48 @@ struct OspVariable {
 
 /// `OspSystemStructure.xml` of the mission, FMUs beside it.
 pub fn osp(m: &Mission) -> Result<String, String> {
+    let step = m.system.step;
     model_description::xml_document(&Osp {
         ns: "http://opensimulationplatform.com/MSMI/OSPSystemStructure",
         version: "0.1",
-        start_time: m.start_time,
-        base_step_size: m.step,
+        start_time: m.system.start_time,
+        base_step_size: step,
         algorithm: "fixedStep",
         simulators: Simulators {
             simulators: m
+                .system
                 .instances
                 .iter()
-                .map(|(name, file, _, params)| Simulator {
-                    name: name.clone(),
-                    source: file.clone(),
-                    step_size: m.step,
-                    initial_values: (!params.is_empty()).then(|| InitialValues {
-                        values: params
-                            .iter()
-                            .filter_map(|(k, v)| {
-                                let value = match v {
-                                    toml::Value::Float(x) => ParameterValueOsp::Real { value: *x },
-                                    toml::Value::Integer(i) => ParameterValueOsp::Integer { value: *i },
-                                    toml::Value::Boolean(b) => ParameterValueOsp::Boolean { value: *b },
-                                    toml::Value::String(s) => ParameterValueOsp::String { value: s.clone() },
-                                    _ => return None,
-                                };
-                                Some(InitialValue { variable: k.clone(), value })
-                            })
-                            .collect(),
-                    }),
+                .enumerate()
+                .map(|(i, name)| {
+                    let values: Vec<InitialValue> = m
+                        .parameters(i)
+                        .map(|(k, v)| InitialValue {
+                            variable: k.to_string(),
+                            value: match v {
+                                Value::Real(x) => ParameterValueOsp::Real { value: *x },
+                                Value::Integer(n) => ParameterValueOsp::Integer { value: i64::from(*n) },
+                                Value::Boolean(b) => ParameterValueOsp::Boolean { value: *b },
+                                Value::String(s) => ParameterValueOsp::String { value: s.clone() },
+                            },
+                        })
+                        .collect();
+                    Simulator {
+                        name: name.clone(),
+                        source: m.files[i].clone(),
+                        step_size: step,
+                        initial_values: (!values.is_empty()).then_some(InitialValues { values }),
+                    }
                 })
                 .collect(),
         },
         connections: OspConnections {
             connections: m
-                .connections
-                .iter()
+                .connections()
                 .map(|(a, av, b, bv)| VariableConnection {
                     ends: [
-                        OspVariable { simulator: a.clone(), name: av.clone() },
-                        OspVariable { simulator: b.clone(), name: bv.clone() },
+                        OspVariable { simulator: a.to_string(), name: av.to_string() },
+                        OspVariable { simulator: b.to_string(), name: bv.to_string() },
                     ],
                 })
                 .collect(),

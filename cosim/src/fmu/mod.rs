@@ -7,7 +7,7 @@ mod backend;
 mod solver;
 mod structure;
 
-pub use solver::{Solver, Tolerance};
+pub use solver::Tolerance;
 
 use anyhow::{anyhow, bail, Context, Result};
 use backend::{Backend, Failed, Integrated};
@@ -18,27 +18,7 @@ use fmi::traits::FmiImport;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum VarType {
-    /// FMI 2.0 Real, FMI 3.0 Float64
-    Real,
-    /// FMI 2.0 Integer, FMI 3.0 Int32
-    Integer,
-    Boolean,
-    String,
-}
-
-/// Causality, the same words in FMI 2.0 and 3.0.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    CalculatedParameter,
-    StructuralParameter,
-    Input,
-    Output,
-    Local,
-    Independent,
-}
+pub use system_format::{Causality, Interface, Solver, Value, VarType};
 
 #[derive(Debug, Clone)]
 pub struct VarInfo {
@@ -53,23 +33,16 @@ pub struct VarInfo {
     pub start: Option<f64>,
 }
 
-/// A value of any type, as read from a system file.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
-    String(String),
-}
-
-/// Which of an FMU's interfaces to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Interface {
-    #[default]
-    CoSimulation,
-    /// The master integrates the FMU's states itself.
-    ModelExchange,
+impl system_format::Var for VarInfo {
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn ty(&self) -> VarType {
+        self.ty
+    }
+    fn causality(&self) -> Causality {
+        self.causality
+    }
 }
 
 #[derive(Debug, Clone, Copy, Default)]

@@ -18,16 +18,7 @@ pub trait OdeSystem {
     fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()>;
 }
 
-/// Which integrator the master uses for a Model Exchange FMU.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Solver {
-    /// Fixed-step RK4 at the communication step.
-    #[default]
-    Rk4,
-    /// Adaptive Dormand–Prince 5(4); tolerances from [`Tolerance`].
-    Dopri5,
-}
+pub use system_format::Solver;
 
 /// Relative and absolute tolerance of the adaptive solver.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,17 +2,19 @@
 //! continuous states.
 //!
 //! [`export_fmi3!`](crate::export_fmi3) defines every function of the FMI 3.0
-//! API, each a single call into [`abi`]. What the models do not have
-//! (Float32, 8/16/64-bit integers, Binary, clocks, configuration mode,
-//! directional derivatives, Scheduled Execution) is refused with
-//! `fmi3Error` and a logged reason; a call naming no variable of such a
-//! type is accepted, as there is nothing to do.
+//! API, each converting its pointers and calling the safe instance. What
+//! the models do not have (Float32, 8/16/64-bit integers, Binary, clocks,
+//! configuration mode, directional derivatives, Scheduled Execution) is
+//! refused with `fmi3Error` and a logged reason; a call naming no variable
+//! of such a type is accepted, as there is nothing to do.
 
-pub mod abi;
 mod export;
+mod instantiate;
 pub mod types;
 
-use crate::instance::Status;
+pub use instantiate::{co_simulation_refusal, instantiate, refuse_scheduled_execution};
+
+use crate::instance::{CallResult, Fail, Status};
 use types::*;
 
 /// What this binding declares in the model description.
@@ -21,12 +23,23 @@ pub const CAPABILITIES: model_description::fmi2::Capabilities = model_descriptio
     can_serialize_fmu_state: true,
 };
 
-pub(crate) fn status_code(s: Status) -> Fmi3Status {
+#[doc(hidden)]
+pub fn status_code(s: Status) -> Fmi3Status {
     match s {
         Status::Ok => FMI3_OK,
         Status::Warning => FMI3_WARNING,
         Status::Discard => FMI3_DISCARD,
         Status::Error => FMI3_ERROR,
         Status::Fatal => FMI3_FATAL,
+    }
+}
+
+/// Get or set of a type the model has no variable of: nothing to do for
+/// an empty list, otherwise an error naming the first reference.
+#[doc(hidden)]
+pub fn no_such_type(vrs: &[u32], type_name: &str) -> CallResult {
+    match vrs.first() {
+        None => Ok(()),
+        Some(vr) => Err(Fail::error(format!("no {type_name} variable has value reference {vr}: the FMU has none"))),
     }
 }

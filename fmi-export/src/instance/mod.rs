@@ -29,7 +29,6 @@ use crate::model::FmuModel;
 use model_description::LOG_CATEGORIES;
 use serde::{Deserialize, Serialize};
 use slots::Slots;
-use std::ffi::CString;
 use std::path::PathBuf;
 
 /// Where in the calling sequence an instance is: the FMI 2.0 and 3.0 state
@@ -113,13 +112,6 @@ pub struct Instance<M: FmuModel> {
     outputs_stale: bool,
     slots: Slots<M>,
     resource_dir: Option<PathBuf>,
-    /// Keeps the strings returned by the last string get alive, as FMI
-    /// requires, until the next one.
-    pub string_buffer: Vec<CString>,
-    /// Addresses of the FMU states this instance handed out and has not
-    /// freed: the binding checks state arguments against them and frees the
-    /// rest with the instance.
-    pub live_states: Vec<usize>,
 }
 
 impl<M: FmuModel> Instance<M> {
@@ -146,8 +138,6 @@ impl<M: FmuModel> Instance<M> {
             outputs_stale: true,
             slots,
             resource_dir,
-            string_buffer: Vec::new(),
-            live_states: Vec::new(),
         }
     }
 
@@ -229,7 +219,7 @@ impl<M: FmuModel> Instance<M> {
         self.log(Status::Error, "logStatusError", &format!("{call}: internal error (panic): {what}"));
     }
 
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> CallResult {
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> CallResult {
         if categories.is_empty() {
             self.logging_on = on;
             self.categories.iter_mut().for_each(|c| *c = on);

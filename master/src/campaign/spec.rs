@@ -195,7 +195,7 @@ impl Campaign {
             let d = dist(&src, &given, span.clone(), true)?;
             entries.push(Entry {
                 name: v.name.clone().unwrap_or_else(|| first.get_ref().clone()),
-                targets: targets.iter().map(|t| (t.get_ref().clone(), src.at(t.span()))).collect(),
+                targets: targets.iter().map(|t| (t.get_ref().clone(), src.at(t.span()).to_string())).collect(),
                 dist: d,
                 scale: v.scale,
             });
@@ -204,8 +204,8 @@ impl Campaign {
         for p in &doc.vary_polar {
             polars.push(Polar {
                 name: p.name.clone(),
-                north: (p.north.get_ref().clone(), src.at(p.north.span())),
-                east: (p.east.get_ref().clone(), src.at(p.east.span())),
+                north: (p.north.get_ref().clone(), src.at(p.north.span()).to_string()),
+                east: (p.east.get_ref().clone(), src.at(p.east.span()).to_string()),
                 magnitude: dist(&src, p.magnitude.get_ref(), p.magnitude.span(), false)?,
                 direction_deg: dist(&src, p.direction_deg.get_ref(), p.direction_deg.span(), false)?,
             });

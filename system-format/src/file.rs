@@ -1,0 +1,145 @@
+//! The system file as serde reads it: unknown keys are refused, and every
+//! value a message may point at keeps its span.
+
+use crate::resolve::{Interface, Solver};
+use crate::source::{Error, Location, Source};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::path::Path;
+use toml::Spanned;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemFile {
+    pub experiment: Experiment,
+    /// By name; the engine steps and records instances in this (sorted) order.
+    pub instances: BTreeMap<Spanned<String>, Instance>,
+    #[serde(default, rename = "connection")]
+    pub connections: Vec<Connection>,
+    #[serde(default)]
+    pub output: Output,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Experiment {
+    #[serde(default)]
+    pub start_time: f64,
+    pub stop_time: Spanned<f64>,
+    pub step: Spanned<f64>,
+    /// `instance.variable`, a Boolean output: the run ends when it is true.
+    pub stop_when: Option<Spanned<String>>,
+    /// Connect every input to the output of the same name and type of
+    /// another instance, if exactly one has it.
+    pub connect_by_name: Option<Spanned<bool>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Instance {
+    /// The `.fmu` file, relative to the system file.
+    pub fmu: Spanned<String>,
+    /// "co-simulation" (default) or "model-exchange": the master then
+    /// integrates the FMU's states itself.
+    #[serde(default)]
+    pub interface: Interface,
+    /// The master's integrator for Model Exchange: "rk4" (default) or
+    /// "dopri5" (adaptive, with `tolerance`, relative and absolute).
+    #[serde(default)]
+    pub solver: Solver,
+    pub tolerance: Option<Spanned<f64>>,
+    #[serde(default)]
+    pub parameters: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Connection {
+    pub from: Spanned<String>,
+    pub to: Spanned<String>,
+}
+
+#[derive(Debug, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Output {
+    /// The columns of results.csv; every non-String output when absent.
+    pub record: Option<Vec<Spanned<String>>>,
+}
+
+/// One instance as the engine loads it: checked before any FMU is opened.
+#[derive(Debug, Clone)]
+pub struct InstanceSpec {
+    pub name: String,
+    pub fmu: String,
+    /// Where `fmu = …` is, for a message about loading it.
+    pub fmu_at: Location,
+    pub interface: Interface,
+    pub solver: Solver,
+    /// Relative and absolute tolerance of an adaptive solver.
+    pub tolerance: Option<f64>,
+}
+
+impl SystemFile {
+    /// Read a system file: its text (for messages) and its structure.
+    pub fn read(path: &Path) -> Result<(SystemFile, String), Error> {
+        let text = std::fs::read_to_string(path).map_err(|source| Error::Read { path: path.to_path_buf(), source })?;
+        let file = Source { path, text: &text }.parse()?;
+        Ok((file, text))
+    }
+
+    /// The experiment's numbers, checked: `(start_time, stop_time, step)`.
+    pub fn times(&self, src: &Source) -> Result<(f64, f64, f64), Error> {
+        let ex = &self.experiment;
+        let (stop, step) = (*ex.stop_time.get_ref(), *ex.step.get_ref());
+        if !(step > 0.0 && step.is_finite()) {
+            return src.err(ex.step.span(), format!("step = {step} must be > 0"));
+        }
+        if !(stop > ex.start_time) {
+            return src.err(ex.stop_time.span(), "stop_time must be after start_time");
+        }
+        Ok((ex.start_time, stop, step))
+    }
+
+    /// The instances in order, their options checked.
+    pub fn instance_specs(&self, src: &Source) -> Result<Vec<InstanceSpec>, Error> {
+        self.instances
+            .iter()
+            .map(|(name, inst)| {
+                let tolerance = match &inst.tolerance {
+                    None => None,
+                    Some(tol) => {
+                        let v = *tol.get_ref();
+                        if !(v > 0.0 && v < 1.0) {
+                            return src.err(tol.span(), format!("tolerance = {v} must be in (0, 1)"));
+                        }
+                        Some(v)
+                    }
+                };
+                Ok(InstanceSpec {
+                    name: name.get_ref().clone(),
+                    fmu: inst.fmu.get_ref().clone(),
+                    fmu_at: src.at(inst.fmu.span()),
+                    interface: inst.interface,
+                    solver: inst.solver,
+                    tolerance,
+                })
+            })
+            .collect()
+    }
+
+    /// The text with every instance's `fmu = "…"` replaced by `new(old)`
+    /// (`None` keeps it), all else — comments included — unchanged.
+    pub fn with_fmu_paths(&self, text: &str, new: impl Fn(&str) -> Option<String>) -> String {
+        let mut edits: Vec<_> = self
+            .instances
+            .values()
+            .filter_map(|i| new(i.fmu.get_ref()).map(|n| (i.fmu.span(), toml::Value::String(n).to_string())))
+            .collect();
+        edits.sort_by_key(|(span, _)| std::cmp::Reverse(span.start));
+        let mut out = text.to_string();
+        for (span, quoted) in edits {
+            out.replace_range(span, &quoted);
+        }
+        out
+    }
+}

@@ -1,0 +1,23 @@
+//! The system file: a TOML file naming FMU instances and their files,
+//! parameter values, connections (explicit, and optionally every output to
+//! the input of the same name), the experiment (start, stop, step, an
+//! optional stop condition) and what to record.
+//!
+//! * [`file`]: the file as serde reads it, every value with its span;
+//! * [`resolve`]: names checked against each instance's variables, the one
+//!   `connect_by_name` rule, parameter values typed — the
+//!   [`Resolved`](resolve::Resolved) system that the engine runs and that
+//!   packaging writes as SSP and OSP files;
+//! * [`source`]: where a span is (`file:line:column`) and the typed
+//!   [`Error`].
+//!
+//! The crate knows no FMU loader and no model: a caller gives the variables
+//! of each instance through [`resolve::Var`].
+
+pub mod file;
+pub mod resolve;
+pub mod source;
+
+pub use file::{InstanceSpec, SystemFile};
+pub use resolve::{resolve, Causality, Interface, Model, Port, Resolved, Solver, Value, Var, VarType};
+pub use source::{Error, Location, Source};

@@ -1,0 +1,243 @@
+//! Names resolved against the instances' variables: the one reading of a
+//! system file, shared by the engine (which runs it) and packaging (which
+//! writes it as SSP and OSP files). Every refusal names the place in the
+//! file.
+
+use crate::file::SystemFile;
+use crate::source::{Error, Source};
+use serde::Deserialize;
+use std::path::PathBuf;
+use toml::Spanned;
+
+/// A variable's type, as FMI 2.0 names it (FMI 3.0: Float64, Int32).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+/// Causality, the same words in FMI 2.0 and 3.0.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    StructuralParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// A value of any type, as read from a system file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// Which of an FMU's interfaces to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interface {
+    #[default]
+    CoSimulation,
+    /// The master integrates the FMU's states itself.
+    ModelExchange,
+}
+
+/// Which integrator the master uses for a Model Exchange FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// Fixed-step RK4 at the communication step.
+    #[default]
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4), with the instance's tolerance.
+    Dopri5,
+}
+
+/// What resolution needs of a variable; the engine's and packaging's
+/// variable records implement it.
+pub trait Var {
+    fn name(&self) -> &str;
+    fn ty(&self) -> VarType;
+    fn causality(&self) -> Causality;
+}
+
+/// The variables of one instance, and its model's name for messages.
+pub struct Model<'a, V> {
+    pub model_name: &'a str,
+    pub vars: &'a [V],
+}
+
+/// A variable of an instance: indices into the instances and into that
+/// instance's variables, as given to [`resolve`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Port {
+    pub instance: usize,
+    pub var: usize,
+}
+
+/// The system with every name resolved.
+#[derive(Debug, Clone)]
+pub struct Resolved {
+    pub path: PathBuf,
+    /// The instance names, in the file's (sorted) order.
+    pub instances: Vec<String>,
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step: f64,
+    /// Values to set before initialization, in the file's order.
+    pub parameters: Vec<(Port, Value)>,
+    /// (from an output, to an input): the explicit ones first, then those
+    /// `connect_by_name` made.
+    pub connections: Vec<(Port, Port)>,
+    pub stop_when: Option<Port>,
+    /// The recorded variables, if the file lists them.
+    pub record: Option<Vec<Port>>,
+}
+
+fn value_for(ty: VarType, v: &toml::Value) -> Option<Value> {
+    Some(match (ty, v) {
+        (VarType::Real, toml::Value::Float(x)) => Value::Real(*x),
+        (VarType::Real, toml::Value::Integer(i)) => Value::Real(*i as f64),
+        (VarType::Integer, toml::Value::Integer(i)) => Value::Integer(i32::try_from(*i).ok()?),
+        (VarType::Boolean, toml::Value::Boolean(b)) => Value::Boolean(*b),
+        (VarType::String, toml::Value::String(s)) => Value::String(s.clone()),
+        _ => return None,
+    })
+}
+
+fn position<V: Var>(vars: &[V], name: &str) -> Option<usize> {
+    vars.iter().position(|v| v.name() == name)
+}
+
+/// Resolve `file` against `models`, one per instance in the file's order.
+pub fn resolve<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]) -> Result<Resolved, Error> {
+    let (start_time, stop_time, step) = file.times(src)?;
+    let names: Vec<String> = file.instances.keys().map(|k| k.get_ref().clone()).collect();
+    assert_eq!(names.len(), models.len(), "one model per instance");
+    let var = |p: Port| &models[p.instance].vars[p.var];
+    let find = |text: &Spanned<String>| -> Result<Port, Error> {
+        let s = text.get_ref();
+        let (inst, name) = s.split_once('.').ok_or_else(|| src.error(text.span(), format!("`{s}` is not `instance.variable`")))?;
+        let instance = names.iter().position(|n| n == inst).ok_or_else(|| {
+            src.error(text.span(), format!("unknown instance `{inst}` in `{s}` (instances: {})", names.join(", ")))
+        })?;
+        let m = &models[instance];
+        let var = position(m.vars, name).ok_or_else(|| {
+            src.error(text.span(), format!("instance `{inst}` ({}) has no variable `{name}`", m.model_name))
+        })?;
+        Ok(Port { instance, var })
+    };
+
+    let mut parameters = Vec::new();
+    for (instance, inst) in file.instances.values().enumerate() {
+        let m = &models[instance];
+        for (key, value) in &inst.parameters {
+            let name = key.get_ref();
+            let Some(v) = position(m.vars, name) else {
+                return src.err(key.span(), format!("instance `{}` ({}) has no variable `{name}`", names[instance], m.model_name));
+            };
+            let p = Port { instance, var: v };
+            if !matches!(var(p).causality(), Causality::Parameter | Causality::Input) {
+                return src.err(key.span(), format!("`{}.{name}` is not a parameter or input", names[instance]));
+            }
+            let ty = var(p).ty();
+            let Some(typed) = value_for(ty, value.get_ref()) else {
+                return src.err(value.span(), format!("`{}.{name}` is {ty:?}; {} does not fit", names[instance], value.get_ref()));
+            };
+            parameters.push((p, typed));
+        }
+    }
+
+    let mut connections: Vec<(Port, Port)> = Vec::new();
+    for c in &file.connections {
+        let (from, to) = (find(&c.from)?, find(&c.to)?);
+        if var(from).causality() != Causality::Output {
+            return src.err(c.from.span(), format!("`{}` is not an output", c.from.get_ref()));
+        }
+        if var(to).causality() != Causality::Input {
+            return src.err(c.to.span(), format!("`{}` is not an input", c.to.get_ref()));
+        }
+        if var(from).ty() != var(to).ty() {
+            return src.err(
+                c.to.span(),
+                format!("`{}` ({:?}) cannot feed `{}` ({:?})", c.from.get_ref(), var(from).ty(), c.to.get_ref(), var(to).ty()),
+            );
+        }
+        if connections.iter().any(|(_, t)| *t == to) {
+            return src.err(c.to.span(), format!("input `{}` is connected twice", c.to.get_ref()));
+        }
+        connections.push((from, to));
+    }
+    if let Some(flag) = file.experiment.connect_by_name.as_ref().filter(|f| *f.get_ref()) {
+        connect_by_name(models, &names, &mut connections).map_err(|m| src.error(flag.span(), m))?;
+    }
+
+    let stop_when = match &file.experiment.stop_when {
+        None => None,
+        Some(s) => {
+            let p = find(s)?;
+            if var(p).ty() != VarType::Boolean || var(p).causality() != Causality::Output {
+                return src.err(s.span(), format!("stop_when `{}` must be a Boolean output", s.get_ref()));
+            }
+            Some(p)
+        }
+    };
+    let record = match &file.output.record {
+        Some(list) => Some(list.iter().map(find).collect::<Result<Vec<_>, _>>()?),
+        None => None,
+    };
+    Ok(Resolved {
+        path: src.path.to_path_buf(),
+        instances: names,
+        start_time,
+        stop_time,
+        step,
+        parameters,
+        connections,
+        stop_when,
+        record,
+    })
+}
+
+/// The `connect_by_name` rule: each input not connected explicitly takes
+/// the output of the same name and type of another instance if exactly one
+/// has it; none leaves it open; several are refused.
+fn connect_by_name<V: Var>(models: &[Model<'_, V>], names: &[String], connections: &mut Vec<(Port, Port)>) -> Result<(), String> {
+    for (b, mb) in models.iter().enumerate() {
+        for (vi, input) in mb.vars.iter().enumerate().filter(|(_, v)| v.causality() == Causality::Input) {
+            let to = Port { instance: b, var: vi };
+            if connections.iter().any(|(_, t)| *t == to) {
+                continue; // an explicit connection wins
+            }
+            let sources: Vec<Port> = (0..models.len())
+                .filter(|&a| a != b)
+                .filter_map(|a| {
+                    let v = position(models[a].vars, input.name())?;
+                    let o = &models[a].vars[v];
+                    (o.causality() == Causality::Output && o.ty() == input.ty()).then_some(Port { instance: a, var: v })
+                })
+                .collect();
+            match sources.as_slice() {
+                [] => {}
+                [from] => connections.push((*from, to)),
+                many => {
+                    let who: Vec<&str> = many.iter().map(|p| names[p.instance].as_str()).collect();
+                    return Err(format!(
+                        "connect_by_name: input `{}.{}` matches outputs of several instances ({}); connect it explicitly",
+                        names[b],
+                        input.name(),
+                        who.join(", ")
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,73 @@
+//! A TOML file being read: every error names `file:line:column` (1-based),
+//! for system files and campaign files alike.
+
+use serde::de::DeserializeOwned;
+use std::fmt;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// A place in a file, 1-based as editors and compilers count.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub path: PathBuf,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl fmt::Display for Location {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.path.display(), self.line, self.column)
+    }
+}
+
+/// What went wrong reading or resolving a file.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{}: cannot read: {source}", path.display())]
+    Read { path: PathBuf, source: std::io::Error },
+    /// A fault at a place in the file.
+    #[error("{at}: {message}")]
+    At { at: Location, message: String },
+    /// A fault of the file as a whole (no single place).
+    #[error("{}: {message}", path.display())]
+    File { path: PathBuf, message: String },
+}
+
+/// A file's path and text.
+pub struct Source<'a> {
+    pub path: &'a Path,
+    pub text: &'a str,
+}
+
+impl Source<'_> {
+    /// Where a span of the text starts.
+    pub fn at(&self, span: Range<usize>) -> Location {
+        let start = span.start.min(self.text.len());
+        let before = &self.text[..start];
+        let line = before.matches('\n').count() + 1;
+        let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+        Location { path: self.path.to_path_buf(), line, column }
+    }
+
+    /// An error at a span.
+    pub fn error(&self, span: Range<usize>, message: impl fmt::Display) -> Error {
+        Error::At { at: self.at(span), message: message.to_string() }
+    }
+
+    pub fn err<T>(&self, span: Range<usize>, message: impl fmt::Display) -> Result<T, Error> {
+        Err(self.error(span, message))
+    }
+
+    /// An error of the file as a whole.
+    pub fn file_error(&self, message: impl fmt::Display) -> Error {
+        Error::File { path: self.path.to_path_buf(), message: message.to_string() }
+    }
+
+    /// Deserialize the whole text; a TOML or schema error names its place.
+    pub fn parse<T: DeserializeOwned>(&self) -> Result<T, Error> {
+        toml::from_str(self.text).map_err(|e| match e.span() {
+            Some(span) => self.error(span, e.message()),
+            None => self.file_error(e.message()),
+        })
+    }
+}

@@ -1,0 +1,98 @@
+//! The one reading of a system file: names, the connect_by_name rule,
+//! typed values, and places (1-based line and column) in every refusal.
+
+use std::path::Path;
+use system_format::{resolve, Causality, Model, Port, Resolved, Source, SystemFile, Value, Var, VarType};
+
+struct V(&'static str, Causality, VarType);
+
+impl Var for V {
+    fn name(&self) -> &str {
+        self.0
+    }
+    fn ty(&self) -> VarType {
+        self.2
+    }
+    fn causality(&self) -> Causality {
+        self.1
+    }
+}
+
+use Causality::{Input, Output, Parameter};
+use VarType::{Boolean, Integer, Real};
+
+/// A vehicle with output `x` and input `u`; a controller the other way
+/// round; a logger that also has an output `x`.
+fn models() -> Vec<Vec<V>> {
+    vec![
+        vec![V("u", Input, Real), V("done", Output, Boolean), V("mass", Parameter, Real), V("n", Parameter, Integer)],
+        vec![V("x", Output, Real), V("u", Output, Real)],
+        vec![V("x", Input, Real), V("u", Input, Real)],
+    ]
+}
+
+fn read(text: &str, instances: &[usize]) -> Result<Resolved, String> {
+    let path = Path::new("system.toml");
+    let file: SystemFile = Source { path, text }.parse().map_err(|e| e.to_string())?;
+    let all = models();
+    let chosen: Vec<Model<'_, V>> = instances.iter().map(|&i| Model { model_name: "M", vars: &all[i] }).collect();
+    resolve(&file, &Source { path, text }, &chosen).map_err(|e| e.to_string())
+}
+
+const HEAD: &str = "[experiment]\nstop_time = 10.0\nstep = 0.1\n";
+
+#[test]
+fn connect_by_name_takes_the_one_source_and_an_explicit_connection_wins() {
+    // instances sort as a (model 0), b (model 1), c (model 2)
+    let text = format!("{HEAD}connect_by_name = true\n[instances.a]\nfmu = \"a.fmu\"\n[instances.b]\nfmu = \"b.fmu\"\n[instances.c]\nfmu = \"c.fmu\"\n[[connection]]\nfrom = \"b.x\"\nto = \"c.u\"\n");
+    let r = read(&text, &[0, 1, 2]).unwrap();
+    let port = |instance, var| Port { instance, var };
+    assert_eq!(
+        r.connections,
+        vec![(port(1, 0), port(2, 1)), (port(1, 1), port(0, 0)), (port(1, 0), port(2, 0))],
+        "explicit b.x→c.u first; then a.u←b.u and c.x←b.x by name; c.u keeps its explicit source"
+    );
+}
+
+#[test]
+fn an_ambiguous_input_is_refused_at_the_flag() {
+    // two instances of model 1 both offer `u` to a.u
+    let text = format!("{HEAD}connect_by_name = true\n[instances.a]\nfmu = \"a.fmu\"\n[instances.b]\nfmu = \"b.fmu\"\n[instances.b2]\nfmu = \"b.fmu\"\n");
+    let e = read(&text, &[0, 1, 1]).unwrap_err();
+    assert!(e.starts_with("system.toml:4:19: connect_by_name: input `a.u` matches outputs of several instances (b, b2)"), "{e}");
+}
+
+#[test]
+fn values_take_the_variables_type() {
+    let text = format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\nparameters = {{ mass = 30, n = 2 }}\n");
+    let r = read(&text, &[0]).unwrap();
+    assert_eq!(r.parameters[0].1, Value::Real(30.0), "an integer literal for a Real is a Real");
+    assert_eq!(r.parameters[1].1, Value::Integer(2));
+    let text = format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\nparameters = {{ n = 2.5 }}\n");
+    let e = read(&text, &[0]).unwrap_err();
+    assert!(e.starts_with("system.toml:6:20: `a.n` is Integer; 2.5 does not fit"), "{e}");
+}
+
+#[test]
+fn refusals_name_line_and_column() {
+    let cases = [
+        (format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\n[[connection]]\nfrom = \"a.done\"\nto = \"z.u\"\n"), "system.toml:8:6: unknown instance `z` in `z.u` (instances: a)"),
+        (format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\n[[connection]]\nfrom = \"a.u\"\nto = \"a.u\"\n"), "system.toml:7:8: `a.u` is not an output"),
+        (format!("{HEAD}stop_when = \"a.mass\"\n[instances.a]\nfmu = \"a.fmu\"\n"), "system.toml:4:13: stop_when `a.mass` must be a Boolean output"),
+        ("[experiment]\nstop_time = 1.0\nstep = 0.0\n[instances]\n".to_string(), "system.toml:3:8: step = 0 must be > 0"),
+        (format!("{HEAD}colour = 1\n[instances]\n"), "system.toml:4:1: unknown field `colour`"),
+    ];
+    for (text, want) in cases {
+        let n = text.matches("[instances.").count();
+        let e = read(&text, &[0; 1][..n]).unwrap_err();
+        assert!(e.starts_with(want), "expected `{want}`, got `{e}`");
+    }
+}
+
+#[test]
+fn fmu_paths_are_rewritten_and_nothing_else() {
+    let text = "# a comment\n[experiment]\nstop_time = 1.0 # s\nstep = 0.1\n[instances.a]\nfmu = \"../dist/a.fmu\" # here\n";
+    let file: SystemFile = Source { path: Path::new("s.toml"), text }.parse().unwrap();
+    let out = file.with_fmu_paths(text, |p| Path::new(p).file_name().map(|f| f.to_string_lossy().into_owned()));
+    assert_eq!(out, text.replace("../dist/a.fmu", "a.fmu"));
+}
