@@ -13,9 +13,11 @@
 //!   the rows in memory);
 //! * [`record`]: where the rows go ([`record::Recorder`]): `results.csv` as
 //!   the run goes, the trace in memory, or nothing;
-//! * [`capture`]: the FMUs' log messages, per thread.
+//! * [`capture`]: the FMUs' log messages, per thread;
+//! * [`Error`]: what failed and where, typed.
 
 pub mod capture;
+mod error;
 pub mod fmu;
 pub mod record;
 pub mod schedule;
@@ -23,4 +25,5 @@ pub use system_format::source;
 pub mod stepping;
 pub mod system;
 
+pub use error::{Error, Result};
 pub use stepping::{columns, initialize, run, run_with, Ended, Outcome, INTERRUPTED};

@@ -5,7 +5,7 @@
 //! memory ([`Trace`], for the summary and the plots), or nothing
 //! ([`NoRecord`], for the benchmark); a pair of recorders writes to both.
 
-use anyhow::{Context, Result};
+use crate::error::{Error, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -73,6 +73,7 @@ impl Recorder for Trace {
 }
 
 pub struct CsvSink {
+    path: std::path::PathBuf,
     out: BufWriter<File>,
     pending: usize,
 }
@@ -81,22 +82,25 @@ const FLUSH_EVERY: usize = 500;
 
 impl CsvSink {
     pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
-        let file = File::create(path).with_context(|| format!("{}: cannot create the results file", path.display()))?;
+        let io = |what| move |source| Error::Results { path: path.to_path_buf(), what, source };
+        let file = File::create(path).map_err(io("cannot create the results file"))?;
         let mut out = BufWriter::new(file);
-        writeln!(out, "{}", columns.join(",")).with_context(|| format!("{}: write failed", path.display()))?;
-        Ok(CsvSink { out, pending: 0 })
+        writeln!(out, "{}", columns.join(",")).map_err(io("write failed"))?;
+        Ok(CsvSink { path: path.to_path_buf(), out, pending: 0 })
     }
 
     fn write_row(&mut self, values: &[f64]) -> Result<()> {
-        let mut first = true;
-        for v in values {
-            if !first {
-                self.out.write_all(b",")?;
+        let out = &mut self.out;
+        let written = (|| -> std::io::Result<()> {
+            for (i, v) in values.iter().enumerate() {
+                if i > 0 {
+                    out.write_all(b",")?;
+                }
+                write!(out, "{v:?}")?;
             }
-            first = false;
-            write!(self.out, "{v:?}")?;
-        }
-        self.out.write_all(b"\n")?;
+            out.write_all(b"\n")
+        })();
+        written.map_err(|source| Error::Results { path: self.path.clone(), what: "write failed", source })?;
         self.pending += 1;
         if self.pending >= FLUSH_EVERY {
             self.flush_now()?;
@@ -106,7 +110,7 @@ impl CsvSink {
 
     fn flush_now(&mut self) -> Result<()> {
         self.pending = 0;
-        self.out.flush().context("flushing the results file")
+        self.out.flush().map_err(|source| Error::Results { path: self.path.clone(), what: "flushing failed", source })
     }
 }
 

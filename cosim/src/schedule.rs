@@ -6,7 +6,7 @@
 
 use crate::fmu::VarType;
 use crate::system::{Connection, System};
-use anyhow::{bail, Result};
+use crate::error::{Error, Result};
 
 /// One get from `src` and one set into `dst`.
 #[derive(Debug, Clone)]
@@ -45,11 +45,11 @@ pub fn plan(system: &System) -> Result<Vec<Batch>> {
                 .filter(|&i| !done[i])
                 .map(|i| format!("{} -> {}", system.port_name(&cs[i].from), system.port_name(&cs[i].to)))
                 .collect();
-            bail!(
+            return Err(Error::Schedule(format!(
                 "{}: algebraic loop: these connections feed outputs that depend directly on their own inputs: {}",
                 system.path.display(),
                 stuck.join(", ")
-            );
+            )));
         }
         // merge only within this level: a later level must run after it
         let level_start = batches.len();

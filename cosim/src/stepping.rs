@@ -8,7 +8,7 @@ use crate::fmu::VarType;
 use crate::record::{Recorder, Trace};
 use crate::schedule::{plan, Batch};
 use crate::system::System;
-use anyhow::Result;
+use crate::error::{Error, Result};
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -22,7 +22,7 @@ pub struct Ended {
     pub stopped_by_condition: bool,
     pub t_end: f64,
     pub steps: usize,
-    pub error: Option<anyhow::Error>,
+    pub error: Option<Error>,
     /// Real parameters of every instance after initialization, by
     /// `instance.name` (the "true values" for the summary).
     pub parameters: BTreeMap<String, f64>,
@@ -34,7 +34,7 @@ pub struct Outcome {
     pub stopped_by_condition: bool,
     pub t_end: f64,
     pub steps: usize,
-    pub error: Option<anyhow::Error>,
+    pub error: Option<Error>,
     pub parameters: BTreeMap<String, f64>,
 }
 
@@ -115,7 +115,7 @@ fn transfer(sys: &mut System, batches: &[Batch], real: &mut [f64], int: &mut [i3
                 sys.fmus[b.src].get_boolean(&b.src_vrs, &mut int[..n])?;
                 sys.fmus[b.dst].set_boolean(&b.dst_vrs, &int[..n])?;
             }
-            VarType::String => anyhow::bail!("String connections are not supported"),
+            VarType::String => return Err(Error::Schedule("String connections are not supported".into())),
         }
     }
     Ok(())
@@ -228,7 +228,7 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
         }
         if INTERRUPTED.load(Ordering::Relaxed) {
             recorder.flush()?;
-            let e = anyhow::anyhow!("interrupted (Ctrl-C) at t = {} s", t + h);
+            let e = Error::Interrupted { t: t + h };
             return Ok(ended(false, t + h, k + 1, Some(e)));
         }
     }

@@ -3,7 +3,7 @@
 //! instance or variable at fault), its FMUs loaded.
 
 use crate::fmu::{Fmu, LoadOptions, Tolerance, Value, VarInfo, VarType};
-use anyhow::{anyhow, Result};
+use crate::error::{Error, Result};
 use std::path::{Path, PathBuf};
 use system_format::{resolve, Model, Source, SystemFile};
 
@@ -45,7 +45,7 @@ impl System {
             let tolerance = spec.tolerance.map_or_else(Tolerance::default, |v| Tolerance { rtol: v, atol: v });
             let opts = LoadOptions { interface: spec.interface, solver: spec.solver, tolerance };
             let fmu = Fmu::load_with(&base.join(&spec.fmu), &spec.name, opts)
-                .map_err(|e| anyhow!("{}: instance `{}`: {e:#}", spec.fmu_at, spec.name))?;
+                .map_err(|e| Error::Instance { at: spec.fmu_at.clone(), instance: spec.name.clone(), error: Box::new(e) })?;
             fmus.push(fmu);
         }
         let models: Vec<Model<'_, VarInfo>> =

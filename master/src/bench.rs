@@ -42,7 +42,7 @@ pub fn main(args: Args) -> Result<()> {
         let ended = cosim::run_with(&mut sys, &mut NoRecord, None)?;
         fmi_ns.push(t1.elapsed().as_secs_f64() * 1e9 / ended.steps as f64);
         if let Some(e) = ended.error {
-            return Err(e);
+            return Err(e.into());
         }
 
         let t2 = Instant::now();

@@ -59,7 +59,7 @@ pub fn run_system(system_file: &Path, out: &Path, plots: bool, progress: bool) -
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
     let mut files = RunFiles { csv, summary: summary_path, plots: Vec::new() };
     if let Some(e) = outcome.error {
-        return Err(e.context(format!("run stopped at t = {} s; {} rows kept in {}", outcome.t_end, outcome.trace.rows.len(), files.csv.display())));
+        return Err(anyhow::Error::from(e).context(format!("run stopped at t = {} s; {} rows kept in {}", outcome.t_end, outcome.trace.rows.len(), files.csv.display())));
     }
     if plots {
         files.plots = plots::write_all(out, &outcome)?;

@@ -4,8 +4,12 @@
 pub mod binaries;
 pub mod build;
 mod docs;
+mod error;
 pub mod merge;
 pub mod system_files;
+
+pub use error::Error;
+use error::io;
 
 pub use build::Build;
 
@@ -19,8 +23,8 @@ use std::path::{Path, PathBuf};
 /// One FMU to pack: its model type and the cargo package of its `cdylib`.
 pub struct FmuTarget {
     pub package: &'static str,
-    pub model_description: fn() -> Result<String, String>,
-    pub model_description_fmi3: fn() -> Result<String, String>,
+    pub model_description: fn() -> Result<String, Error>,
+    pub model_description_fmi3: fn() -> Result<String, Error>,
     /// The page, given the HTML list of the archive's binaries.
     pub documentation: fn(&str) -> String,
     pub model_identifier: &'static str,
@@ -32,11 +36,11 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
         package,
         model_description: || {
             fmi2::model_description_xml::<M>(fmi_export::fmi2::CAPABILITIES, &generation_tool())
-                .map_err(|e| e.to_string())
+                .map_err(|e| Error::Xml { what: format!("{} modelDescription.xml (FMI 2.0)", M::INFO.model_identifier), reason: e.to_string() })
         },
         model_description_fmi3: || {
             fmi3::model_description_xml::<M>(fmi_export::fmi3::CAPABILITIES, &generation_tool())
-                .map_err(|e| e.to_string())
+                .map_err(|e| Error::Xml { what: format!("{} modelDescription.xml (FMI 3.0)", M::INFO.model_identifier), reason: e.to_string() })
         },
         documentation: docs::page::<M>,
         model_identifier: M::INFO.model_identifier,
@@ -96,28 +100,28 @@ struct Binary<'a> {
 
 /// Build the shared libraries and the master, then pack each FMU into
 /// `out`, with the master binary and the system files beside them.
-pub fn build_all(out: &Path, options: &Options) -> Result<Vec<Written>, String> {
+pub fn build_all(out: &Path, options: &Options) -> Result<Vec<Written>, Error> {
     let targets = targets();
     let mut packages: Vec<&str> = targets.iter().map(|t| t.package).collect();
     packages.push(MASTER_PACKAGE);
-    let lib_dir = build::build(options.build, &packages, &workspace_root(), &target_dir()).map_err(|e| e.to_string())?;
+    let lib_dir = build::build(options.build, &packages, &workspace_root(), &target_dir())?;
     pack_all(&lib_dir, out, options)
 }
 
 /// Pack `out` from the built `lib<Model>.so` and `gannet-master` in `lib_dir`.
-pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Written>, String> {
+pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Written>, Error> {
     let targets = targets();
-    fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
+    fs::create_dir_all(out).map_err(io(out, "cannot create"))?;
     // Our own Linux binaries, checked like any other.
     let mut local = Vec::new();
     for t in &targets {
         let lib = lib_dir.join(format!("lib{}.so", t.model_identifier));
-        let bytes = fs::read(&lib).map_err(|e| format!("cannot read {}: {e}", lib.display()))?;
-        let info = binaries::inspect(&bytes).map_err(|e| format!("{}: {e}", lib.display()))?;
+        let bytes = fs::read(&lib).map_err(io(&lib, "cannot read"))?;
+        let info = binaries::inspect(&bytes).map_err(|source| Error::Binary { path: lib.clone(), source })?;
         for standard in [Standard::Fmi2, Standard::Fmi3] {
             let platform = binaries::platform(standard.platform_dir()).expect("our folders are in the table");
             let own = binaries::fmi_functions(&info, standard);
-            check_local(&info, platform, &own, options.build).map_err(|e| format!("{}: {e}", lib.display()))?;
+            check_local(&info, platform, &own, options.build).map_err(|source| Error::Binary { path: lib.clone(), source })?;
         }
         local.push((t.model_identifier, bytes, info));
     }
@@ -127,7 +131,7 @@ pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Wri
     let models: Vec<&str> = targets.iter().map(|t| t.model_identifier).collect();
     let foreign = match &options.merge {
         Some(dir) => merge::collect(dir, &models, &[Standard::Fmi2.platform_dir(), Standard::Fmi3.platform_dir()], required)
-            .map_err(|e| e.to_string())?,
+?,
         None => Vec::new(),
     };
     let mut written = Vec::new();
@@ -166,35 +170,35 @@ fn check_local(
 
 /// `out/gannet-master`, built like the FMUs, so that `dist/` alone runs the
 /// system files beside it.
-fn copy_master(lib_dir: &Path, out: &Path, build: Build) -> Result<Written, String> {
+fn copy_master(lib_dir: &Path, out: &Path, build: Build) -> Result<Written, Error> {
     let from = lib_dir.join(MASTER_BINARY);
-    let bytes = fs::read(&from).map_err(|e| format!("cannot read {}: {e}", from.display()))?;
-    let info = binaries::inspect(&bytes).map_err(|e| format!("{}: {e}", from.display()))?;
+    let bytes = fs::read(&from).map_err(io(&from, "cannot read"))?;
+    let info = binaries::inspect(&bytes).map_err(|source| Error::Binary { path: from.clone(), source })?;
     if build == Build::Portable {
         check_local(&info, binaries::platform("linux64").expect("in the table"), &Default::default(), build)
-            .map_err(|e| format!("{}: {e}", from.display()))?;
+            .map_err(|source| Error::Binary { path: from.clone(), source })?;
     }
     let to = out.join(MASTER_BINARY);
     let tmp = to.with_extension("part");
-    fs::write(&tmp, &bytes).map_err(|e| format!("cannot write {}: {e}", tmp.display()))?;
+    fs::write(&tmp, &bytes).map_err(io(&tmp, "cannot write"))?;
     use std::os::unix::fs::PermissionsExt;
-    fs::set_permissions(&tmp, fs::Permissions::from_mode(0o755)).map_err(|e| format!("chmod {}: {e}", tmp.display()))?;
-    fs::rename(&tmp, &to).map_err(|e| format!("cannot move {} into place: {e}", to.display()))?;
+    fs::set_permissions(&tmp, fs::Permissions::from_mode(0o755)).map_err(io(&tmp, "chmod"))?;
+    fs::rename(&tmp, &to).map_err(io(&to, "cannot move into place"))?;
     Ok(Written { path: to, bytes: bytes.len() as u64, entries: vec![info.summary()] })
 }
 
 /// The system files of `missions/` whose FMUs are all in `out`, rewritten
 /// to sit beside them (`fmu = "GannetPlant.fmu"`), for `out/gannet-master run`.
-pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, String> {
+pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, Error> {
     let mut files: Vec<PathBuf> = fs::read_dir(missions)
-        .map_err(|e| format!("cannot read {}: {e}", missions.display()))?
+        .map_err(io(missions, "cannot read"))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     files.sort();
     let mut written = Vec::new();
     for file in files {
-        let (system, text) = system_format::SystemFile::read(&file).map_err(|e| e.to_string())?;
+        let (system, text) = system_format::SystemFile::read(&file)?;
         let beside = |fmu: &str| Path::new(fmu).file_name().map(|f| f.to_string_lossy().into_owned());
         if !system.instances.values().all(|i| beside(i.fmu.get_ref()).is_some_and(|n| out.join(n).exists())) {
             continue;
@@ -206,7 +210,7 @@ pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, St
              # to this folder: `./gannet-master run {name}` runs it here.\n\n"
         );
         let to = out.join(&name);
-        fs::write(&to, format!("{header}{body}")).map_err(|e| format!("cannot write {}: {e}", to.display()))?;
+        fs::write(&to, format!("{header}{body}")).map_err(io(&to, "cannot write"))?;
         written.push(Written { path: to, bytes: (header.len() + body.len()) as u64, entries: Vec::new() });
     }
     Ok(written)
@@ -214,7 +218,7 @@ pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, St
 
 /// The paper mission for other masters: `PaperMission.ssp` (SSP 1.0, the
 /// FMUs inside) and `OspSystemStructure.xml` (beside the FMUs in `out`).
-pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result<Vec<Written>, String> {
+pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result<Vec<Written>, Error> {
     let mission = system_files::read_mission(system, |file| {
         targets.iter().find(|t| format!("{}.fmu", t.model_identifier) == file).map(|t| (t.ports)())
     })?;
@@ -222,13 +226,13 @@ pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result
     let mut files = vec![("SystemStructure.ssd".to_string(), ssd.into_bytes())];
     for file in &mission.files {
         let fmu = out.join(file);
-        let data = fs::read(&fmu).map_err(|e| format!("cannot read {}: {e}", fmu.display()))?;
+        let data = fs::read(&fmu).map_err(io(&fmu, "cannot read"))?;
         files.push((format!("resources/{file}"), data));
     }
     let ssp = write_zip(&out.join("PaperMission.ssp"), &files)?;
     let osp_path = out.join("OspSystemStructure.xml");
     let osp = system_files::osp(&mission)?;
-    fs::write(&osp_path, &osp).map_err(|e| format!("cannot write {}: {e}", osp_path.display()))?;
+    fs::write(&osp_path, &osp).map_err(io(&osp_path, "cannot write"))?;
     let osp = Written { path: osp_path, bytes: osp.len() as u64, entries: Vec::new() };
     Ok(vec![ssp, osp])
 }
@@ -269,7 +273,7 @@ impl Standard {
 /// Write `<out>/<modelIdentifier>.fmu` (or `-fmi3.fmu`) from its
 /// binaries. The same Linux library serves both standards: it exports the
 /// FMI 2.0 and the FMI 3.0 functions, whose names do not overlap.
-fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard) -> Result<Written, String> {
+fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard) -> Result<Written, Error> {
     let xml = match standard {
         Standard::Fmi2 => (t.model_description)()?,
         Standard::Fmi3 => (t.model_description_fmi3)()?,
@@ -288,21 +292,21 @@ fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard) -> Resul
 
 /// Write a zip archive to a temporary name and rename it into place, so a
 /// failed run never leaves a truncated archive where a good one was.
-fn write_zip(path: &Path, files: &[(String, Vec<u8>)]) -> Result<Written, String> {
+fn write_zip(path: &Path, files: &[(String, Vec<u8>)]) -> Result<Written, Error> {
     let tmp = path.with_extension("part");
-    let file = fs::File::create(&tmp).map_err(|e| format!("cannot create {}: {e}", tmp.display()))?;
+    let file = fs::File::create(&tmp).map_err(io(&tmp, "cannot create"))?;
     let mut zip = zip::ZipWriter::new(file);
     let options = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Deflated)
         .unix_permissions(0o644);
     let mut entries = Vec::new();
     for (name, data) in files {
-        zip.start_file(name.as_str(), options).map_err(|e| format!("zip {name}: {e}"))?;
-        zip.write_all(data).map_err(|e| format!("zip {name}: {e}"))?;
+        zip.start_file(name.as_str(), options).map_err(|e| Error::Zip { path: path.to_path_buf(), reason: format!("{name}: {e}") })?;
+        zip.write_all(data).map_err(|e| Error::Zip { path: path.to_path_buf(), reason: format!("{name}: {e}") })?;
         entries.push(format!("{name} ({} bytes)", data.len()));
     }
-    zip.finish().map_err(|e| format!("zip {}: {e}", path.display()))?;
-    fs::rename(&tmp, path).map_err(|e| format!("cannot move {} into place: {e}", path.display()))?;
+    zip.finish().map_err(|e| Error::Zip { path: path.to_path_buf(), reason: e.to_string() })?;
+    fs::rename(&tmp, path).map_err(io(path, "cannot move into place"))?;
     let bytes = fs::metadata(path).map(|m| m.len()).unwrap_or(0);
     Ok(Written { path: path.to_path_buf(), bytes, entries })
 }

@@ -9,6 +9,7 @@
 use model_description::{Access, Interface};
 use serde::Serialize;
 use std::path::Path;
+use crate::Error;
 use system_format::{resolve, Causality, Model, Resolved, Source, SystemFile, Value, Var, VarType};
 
 /// A variable of an FMU, as the system file names it.
@@ -86,19 +87,19 @@ impl Mission {
 
 /// Read a system file with the engine's rules; `ports_of` gives the
 /// variables of an FMU file name.
-pub fn read_mission(path: &Path, ports_of: impl Fn(&str) -> Option<Vec<Port>>) -> Result<Mission, String> {
-    let (file, text) = SystemFile::read(path).map_err(|e| e.to_string())?;
+pub fn read_mission(path: &Path, ports_of: impl Fn(&str) -> Option<Vec<Port>>) -> Result<Mission, Error> {
+    let (file, text) = SystemFile::read(path)?;
     let src = Source { path, text: &text };
     let mut files = Vec::new();
     let mut ports = Vec::new();
-    for spec in file.instance_specs(&src).map_err(|e| e.to_string())? {
+    for spec in file.instance_specs(&src)? {
         let name = Path::new(&spec.fmu).file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
-        let p = ports_of(&name).ok_or(format!("{}: `{name}` is not one of the FMUs packaging builds", spec.fmu_at))?;
+        let p = ports_of(&name).ok_or_else(|| Error::UnknownFmu { at: spec.fmu_at.clone(), file: name.clone() })?;
         files.push(name);
         ports.push(p);
     }
     let models: Vec<Model<'_, Port>> = files.iter().zip(&ports).map(|(f, p)| Model { model_name: f, vars: p }).collect();
-    let system = resolve(&file, &src, &models).map_err(|e| e.to_string())?;
+    let system = resolve(&file, &src, &models)?;
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "system".into());
     Ok(Mission { name, system, files, ports })
 }
@@ -275,7 +276,7 @@ struct DefaultExperiment {
 }
 
 /// `SystemStructure.ssd` of the mission; FMUs under `resources/`.
-pub fn ssd(m: &Mission) -> Result<String, String> {
+pub fn ssd(m: &Mission) -> Result<String, Error> {
     let connected: Vec<(&str, &str)> = m.connections().map(|(_, _, b, bv)| (b, bv)).collect();
     let components = m
         .system
@@ -356,6 +357,7 @@ pub fn ssd(m: &Mission) -> Result<String, String> {
         },
         default_experiment: DefaultExperiment { start_time: m.system.start_time, stop_time: m.system.stop_time },
     })
+    .map_err(|reason| Error::Xml { what: "SystemStructure.ssd".into(), reason })
 }
 
 // ---- Open Simulation Platform ----------------------------------------------
@@ -452,7 +454,7 @@ struct OspVariable {
 }
 
 /// `OspSystemStructure.xml` of the mission, FMUs beside it.
-pub fn osp(m: &Mission) -> Result<String, String> {
+pub fn osp(m: &Mission) -> Result<String, Error> {
     let step = m.system.step;
     model_description::xml_document(&Osp {
         ns: "http://opensimulationplatform.com/MSMI/OSPSystemStructure",
@@ -500,4 +502,5 @@ pub fn osp(m: &Mission) -> Result<String, String> {
                 .collect(),
         },
     })
+    .map_err(|reason| Error::Xml { what: "OspSystemStructure.xml".into(), reason })
 }

@@ -3,8 +3,7 @@
 //! [`Rk4`], at the communication step. An enum rather than a trait object,
 //! so that the hot get/set calls stay direct.
 
-use super::solver::{dopri5_step, OdeSystem, Rk4, Solver, Tolerance};
-use anyhow::{anyhow, Result};
+use super::solver::{dopri5_step, OdeSystem, Result, Rk4, Solver, Tolerance};
 use fmi::fmi2::instance::{CoSimulation as Cs2Api, Common as Common2, ModelExchange as Me2Api};
 use fmi::fmi3::{CoSimulation as Cs3Api, Common as Common3, GetSet, ModelExchange as Me3Api};
 use fmi::EventFlags;
@@ -51,7 +50,7 @@ where
             Solver::Rk4 => self.rk4.step(&mut Ode(&mut self.inst), t, h, &mut self.x),
             Solver::Dopri5 => dopri5_step(&mut Ode(&mut self.inst), t, h, &mut self.x, self.tolerance),
         };
-        r.map_err(|e| Failed("integration", format!("{e:#}")))
+        r.map_err(|e| Failed("integration", e))
     }
 }
 
@@ -60,18 +59,18 @@ pub struct Ode<'a, I>(&'a mut I);
 
 impl OdeSystem for Ode<'_, fmi::fmi2::instance::InstanceME> {
     fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
-        self.0.set_time(t).map_err(|e| anyhow!("fmi2SetTime: {e}"))?;
-        self.0.set_continuous_states(x).map_err(|e| anyhow!("fmi2SetContinuousStates: {e}"))?;
-        self.0.get_derivatives(dx).map_err(|e| anyhow!("fmi2GetDerivatives: {e}"))?;
+        self.0.set_time(t).map_err(|e| format!("fmi2SetTime: {e}"))?;
+        self.0.set_continuous_states(x).map_err(|e| format!("fmi2SetContinuousStates: {e}"))?;
+        self.0.get_derivatives(dx).map_err(|e| format!("fmi2GetDerivatives: {e}"))?;
         Ok(())
     }
 }
 
 impl OdeSystem for Ode<'_, fmi::fmi3::instance::InstanceME> {
     fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
-        self.0.set_time(t).map_err(|e| anyhow!("fmi3SetTime: {e}"))?;
-        self.0.set_continuous_states(x).map_err(|e| anyhow!("fmi3SetContinuousStates: {e}"))?;
-        self.0.get_continuous_state_derivatives(dx).map_err(|e| anyhow!("fmi3GetContinuousStateDerivatives: {e}"))?;
+        self.0.set_time(t).map_err(|e| format!("fmi3SetTime: {e}"))?;
+        self.0.set_continuous_states(x).map_err(|e| format!("fmi3SetContinuousStates: {e}"))?;
+        self.0.get_continuous_state_derivatives(dx).map_err(|e| format!("fmi3GetContinuousStateDerivatives: {e}"))?;
         Ok(())
     }
 }

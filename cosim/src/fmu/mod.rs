@@ -9,7 +9,7 @@ mod structure;
 
 pub use solver::Tolerance;
 
-use anyhow::{anyhow, bail, Context, Result};
+use crate::error::{Error, Result};
 use backend::{Backend, Failed, Integrated};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi3::import::Fmi3Import;
@@ -104,14 +104,18 @@ fn causality3(c: fmi::fmi3::schema::Causality) -> Causality {
 /// The model description text and its output dependencies.
 fn structure(archive: &Path, path: &Path) -> Result<structure::Structure> {
     let xml = std::fs::read_to_string(archive.join("modelDescription.xml"))
-        .with_context(|| format!("{}: reading modelDescription.xml", path.display()))?;
-    structure::read(&xml).with_context(|| format!("{}: ModelStructure", path.display()))
+        .map_err(|e| archive_error(path, format!("reading modelDescription.xml: {e}")))?;
+    structure::read(&xml).map_err(|e| archive_error(path, format!("ModelStructure: {e}")))
+}
+
+fn archive_error(path: &Path, reason: impl Into<String>) -> Error {
+    Error::Archive { path: path.to_path_buf(), reason: reason.into() }
 }
 
 fn check_binary<I: FmiImport>(import: &I, identifier: &str, path: &Path) -> Result<()> {
-    let binary = import.shared_lib_path(identifier).map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let binary = import.shared_lib_path(identifier).map_err(|e| archive_error(path, e.to_string()))?;
     if !import.archive_path().join(&binary).exists() {
-        bail!("{}: no binary for this platform: the archive has no {}", path.display(), binary.display());
+        return Err(archive_error(path, format!("no binary for this platform: the archive has no {}", binary.display())));
     }
     Ok(())
 }
@@ -134,30 +138,30 @@ impl Fmu {
     /// for Model Exchange). The FMI version is read from the archive.
     pub fn load_with(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
         if !path.exists() {
-            bail!("{}: no such FMU file", path.display());
+            return Err(archive_error(path, "no such FMU file"));
         }
         let peek = fmi::import::peek_descr_path(path)
-            .map_err(|e| anyhow!("{}: not an FMU archive with a readable modelDescription.xml: {e}", path.display()))?;
+            .map_err(|e| archive_error(path, format!("not an FMU archive with a readable modelDescription.xml: {e}")))?;
         let fmu = if peek.fmi_version.starts_with("3.") {
             Self::load3(path, instance_name, opts)?
         } else if peek.fmi_version.starts_with("2.") {
             Self::load2(path, instance_name, opts)?
         } else {
-            bail!("{}: fmiVersion {} is not supported (2.0 and 3.0 are)", path.display(), peek.fmi_version);
+            return Err(archive_error(path, format!("fmiVersion {} is not supported (2.0 and 3.0 are)", peek.fmi_version)));
         };
         Ok(fmu)
     }
 
     fn load2(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
         let import: Fmi2Import = fmi::import::from_path(path)
-            .map_err(|e| anyhow!("{}: cannot load as an FMI 2.0 FMU: {e}", path.display()))?;
+            .map_err(|e| archive_error(path, format!("cannot load as an FMI 2.0 FMU: {e}")))?;
         let md = import.model_description();
         let identifier = match opts.interface {
             Interface::CoSimulation => md.co_simulation.as_ref().map(|i| i.model_identifier.clone()),
             Interface::ModelExchange => md.model_exchange.as_ref().map(|i| i.model_identifier.clone()),
         };
         let Some(identifier) = identifier else {
-            bail!("{}: the FMU has no {} interface", path.display(), interface_word(opts.interface));
+            return Err(archive_error(path, format!("the FMU has no {} interface", interface_word(opts.interface))));
         };
         check_binary(&import, &identifier, path)?;
         let st = structure(import.archive_path(), path)?;
@@ -185,7 +189,7 @@ impl Fmu {
         // debug logging only when asked for: errors reach the logger anyway,
         // and formatting every call's trace is costly on the hot path
         let verbose = crate::capture::verbose();
-        let instantiate_failed = |e: fmi::Error| anyhow!("{}: fmi2Instantiate of `{instance_name}` failed: {e}", path.display());
+        let instantiate_failed = |e: fmi::Error| archive_error(path, format!("fmi2Instantiate of `{instance_name}` failed: {e}"));
         let backend = match opts.interface {
             Interface::CoSimulation => Backend::Cs2(import.instantiate_cs(instance_name, false, verbose).map_err(instantiate_failed)?),
             Interface::ModelExchange => Backend::Me2(Integrated::new(
@@ -200,14 +204,14 @@ impl Fmu {
 
     fn load3(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
         let import: Fmi3Import = fmi::import::from_path(path)
-            .map_err(|e| anyhow!("{}: cannot load as an FMI 3.0 FMU: {e}", path.display()))?;
+            .map_err(|e| archive_error(path, format!("cannot load as an FMI 3.0 FMU: {e}")))?;
         let md = import.model_description();
         let identifier = match opts.interface {
             Interface::CoSimulation => md.co_simulation.as_ref().map(|i| i.model_identifier.clone()),
             Interface::ModelExchange => md.model_exchange.as_ref().map(|i| i.model_identifier.clone()),
         };
         let Some(identifier) = identifier else {
-            bail!("{}: the FMU has no {} interface", path.display(), interface_word(opts.interface));
+            return Err(archive_error(path, format!("the FMU has no {} interface", interface_word(opts.interface))));
         };
         check_binary(&import, &identifier, path)?;
         let st = structure(import.archive_path(), path)?;
@@ -230,7 +234,7 @@ impl Fmu {
         let model_name = md.model_name.clone();
         let verbose = crate::capture::verbose();
         let instantiate_failed =
-            |e: fmi::Error| anyhow!("{}: fmi3Instantiate of `{instance_name}` failed: {e}", path.display());
+            |e: fmi::Error| archive_error(path, format!("fmi3Instantiate of `{instance_name}` failed: {e}"));
         let backend = match opts.interface {
             Interface::CoSimulation => Backend::Cs3(
                 import.instantiate_cs(instance_name, false, verbose, false, false, &[]).map_err(instantiate_failed)?,
@@ -284,14 +288,18 @@ impl Fmu {
 
     /// Turn a failed call into a message with the FMU's own logged reason.
     #[cold]
-    fn fail(&self, what: &str, f: Failed) -> anyhow::Error {
+    fn fail(&self, what: &str, f: Failed) -> Error {
         let Failed(call, detail) = f;
         let logged = match self.fmi_version {
             2 => crate::capture::take_error(&self.name),
             _ => crate::capture::take_latest_error(),
         };
         let reason = logged.unwrap_or(detail);
-        anyhow!("{} ({}): {call} {what}failed: {reason}", self.name, self.path.display())
+        Error::Call { instance: self.name.clone(), path: self.path.clone(), call: call.to_string(), what: what.to_string(), reason }
+    }
+
+    fn value_error(&self, var: &VarInfo, reason: String) -> Error {
+        Error::Value { instance: self.name.clone(), variable: var.name.clone(), reason }
     }
 
     pub fn set_value(&mut self, var: &VarInfo, value: &Value) -> Result<()> {
@@ -302,10 +310,10 @@ impl Fmu {
             (VarType::Integer, Value::Integer(x)) => self.backend.set_integer(&vr, &[*x]),
             (VarType::Boolean, Value::Boolean(b)) => self.backend.set_boolean(&vr, &[*b as i32]),
             (VarType::String, Value::String(s)) => {
-                let c = std::ffi::CString::new(s.as_str()).map_err(|_| anyhow!("string has a NUL byte"))?;
+                let c = std::ffi::CString::new(s.as_str()).map_err(|_| self.value_error(var, "gets a string with a NUL byte".into()))?;
                 self.backend.set_string(&vr, &[c])
             }
-            (ty, v) => bail!("{}.{} is {ty:?}, but the value {v:?} is not", self.name, var.name),
+            (ty, v) => return Err(self.value_error(var, format!("is {ty:?}, but the value {v:?} is not"))),
         };
         r.map_err(|e| self.fail(&format!("(setting {} = {value:?}) ", var.name), e))
     }

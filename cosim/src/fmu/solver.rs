@@ -9,8 +9,10 @@
 //! * `dopri5`: adaptive Dormand–Prince 5(4) from the `ode_solvers` crate,
 //!   restarted at every communication point (inputs jump there).
 
-use anyhow::Result;
 use std::cell::RefCell;
+
+/// Why an integration step failed.
+pub type Result<T> = std::result::Result<T, String>;
 
 /// What an integrator needs from a Model Exchange instance.
 pub trait OdeSystem {
@@ -38,7 +40,7 @@ impl Default for Tolerance {
 /// kept and stops the integration at the next accepted step.
 struct Rhs<'a, S> {
     sys: RefCell<&'a mut S>,
-    error: &'a RefCell<Option<anyhow::Error>>,
+    error: &'a RefCell<Option<String>>,
 }
 
 type DVec = ode_solvers::DVector<f64>;
@@ -69,13 +71,13 @@ pub fn dopri5_step(sys: &mut impl OdeSystem, t: f64, h: f64, x: &mut [f64], tol:
     let end = stepper.y_out().last().cloned();
     drop(stepper);
     if let Some(e) = error.into_inner() {
-        return Err(e.context(format!("Dopri5 step from t = {t} s")));
+        return Err(format!("Dopri5 step from t = {t} s: {e}"));
     }
-    result.map_err(|e| anyhow::anyhow!("Dopri5 step from t = {t} s: {e}"))?;
-    let end = end.ok_or_else(|| anyhow::anyhow!("Dopri5 step from t = {t} s gave no output"))?;
+    result.map_err(|e| format!("Dopri5 step from t = {t} s: {e}"))?;
+    let end = end.ok_or_else(|| format!("Dopri5 step from t = {t} s gave no output"))?;
     x.copy_from_slice(end.as_slice());
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        anyhow::bail!("Dopri5 step from t = {t} s: state {i} is no longer finite");
+        return Err(format!("Dopri5 step from t = {t} s: state {i} is no longer finite"));
     }
     Ok(())
 }
@@ -113,7 +115,7 @@ impl Rk4 {
             x[i] += (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (h / 6.0);
         }
         if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            anyhow::bail!("RK4 step from t = {t} s: state {i} is no longer finite");
+            return Err(format!("RK4 step from t = {t} s: state {i} is no longer finite"));
         }
         Ok(())
     }
@@ -155,7 +157,7 @@ mod tests {
     impl OdeSystem for Fails {
         fn derivatives_at(&mut self, t: f64, _x: &[f64], dx: &mut [f64]) -> Result<()> {
             if t > 0.5 {
-                anyhow::bail!("singular at t = {t}");
+                return Err(format!("singular at t = {t}"));
             }
             dx[0] = 1.0;
             Ok(())

@@ -7,9 +7,10 @@
 //! on none") the same empty list, and the master's ordering needs the
 //! difference.
 
-use anyhow::{anyhow, Context, Result};
 use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
+
+type Result<T> = std::result::Result<T, String>;
 
 pub struct Structure {
     /// Output name → `Some(names it depends on)`, or `None` for "all".
@@ -21,15 +22,15 @@ pub struct Structure {
 fn attrs(e: &BytesStart) -> Result<HashMap<String, String>> {
     let mut out = HashMap::new();
     for a in e.attributes() {
-        let a = a.context("attribute")?;
+        let a = a.map_err(|e| format!("attribute: {e}"))?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        out.insert(key, a.unescape_value().context("attribute value")?.into_owned());
+        out.insert(key, a.unescape_value().map_err(|e| format!("attribute value: {e}"))?.into_owned());
     }
     Ok(out)
 }
 
 fn numbers(text: &str, what: &str) -> Result<Vec<u32>> {
-    text.split_whitespace().map(|d| d.parse::<u32>().with_context(|| format!("{what} `{d}`"))).collect()
+    text.split_whitespace().map(|d| d.parse::<u32>().map_err(|e| format!("{what} `{d}`: {e}"))).collect()
 }
 
 /// Parse a model description of either version.
@@ -45,7 +46,7 @@ pub fn read(xml: &str) -> Result<Structure> {
     let mut outputs: Vec<(u32, Option<Vec<u32>>)> = Vec::new();
     let mut continuous_states = 0;
     loop {
-        let (e, empty) = match reader.read_event().context("reading modelDescription.xml")? {
+        let (e, empty) = match reader.read_event().map_err(|e| format!("reading modelDescription.xml: {e}"))? {
             Event::Start(e) => (e, false),
             Event::Empty(e) => (e, true),
             Event::End(e) => {
@@ -73,15 +74,15 @@ pub fn read(xml: &str) -> Result<Structure> {
         // a variable is a direct child of ModelVariables
         if depth_in_variables.is_some_and(|d| d + 1 == depth) {
             let a = attrs(&e)?;
-            let vname = a.get("name").cloned().ok_or_else(|| anyhow!("a variable without a name"))?;
+            let vname = a.get("name").cloned().ok_or_else(|| "a variable without a name".to_string())?;
             if let Some(vr) = a.get("valueReference") {
-                by_vr.insert(vr.trim().parse().context("valueReference")?, vname.clone());
+                by_vr.insert(vr.trim().parse().map_err(|e| format!("valueReference: {e}"))?, vname.clone());
             }
             by_index.push(vname);
         }
         let unknown = |a: &HashMap<String, String>, key: &str| -> Result<(u32, Option<Vec<u32>>)> {
-            let id = a.get(key).ok_or_else(|| anyhow!("ModelStructure element without {key}"))?;
-            let id = id.trim().parse::<u32>().with_context(|| format!("{key} `{id}`"))?;
+            let id = a.get(key).ok_or_else(|| format!("ModelStructure element without {key}"))?;
+            let id = id.trim().parse::<u32>().map_err(|e| format!("{key} `{id}`: {e}"))?;
             let deps = a.get("dependencies").map(|d| numbers(d, "dependency")).transpose()?;
             Ok((id, deps))
         };
@@ -105,7 +106,7 @@ pub fn read(xml: &str) -> Result<Structure> {
     };
     let mut output_deps = HashMap::new();
     for (id, deps) in outputs {
-        let out = name_of(id).ok_or_else(|| anyhow!("ModelStructure names unknown variable {id}"))?;
+        let out = name_of(id).ok_or_else(|| format!("ModelStructure names unknown variable {id}"))?;
         let deps = deps.map(|list| list.into_iter().filter_map(name_of).collect());
         output_deps.insert(out, deps);
     }

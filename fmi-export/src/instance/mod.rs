@@ -78,8 +78,10 @@ pub trait LogSink {
     fn log(&self, status: Status, category: &str, message: &str);
 }
 
-/// A refused or failed call: the status to return and why.
-#[derive(Debug, Clone, PartialEq)]
+/// A refused or failed call: the status to return and why (the message
+/// the instance logs).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{message}")]
 pub struct Fail {
     pub status: Status,
     pub message: String,

@@ -1,0 +1,40 @@
+//! The engine's errors, typed: what failed and where. The application
+//! formats them (`Display` is the message a user reads) and may match on
+//! the kind; every message names the file, line, instance or call at fault.
+
+use std::path::PathBuf;
+use system_format::Location;
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// The system file: unreadable, malformed, or a name that does not
+    /// resolve (with its line and column).
+    #[error(transparent)]
+    System(#[from] system_format::Error),
+    /// An instance of the system file whose FMU could not be loaded.
+    #[error("{at}: instance `{instance}`: {error}")]
+    Instance { at: Location, instance: String, error: Box<Error> },
+    /// An FMU archive that cannot be used as it is.
+    #[error("{}: {reason}", path.display())]
+    Archive { path: PathBuf, reason: String },
+    /// An FMI call that failed, with the FMU's own logged reason.
+    #[error("{instance} ({}): {call} {what}failed: {reason}", path.display())]
+    Call { instance: String, path: PathBuf, call: String, what: String, reason: String },
+    /// A value that does not fit the variable it is set to.
+    #[error("{instance}.{variable} {reason}")]
+    Value { instance: String, variable: String, reason: String },
+    /// The master's integrator for a Model Exchange FMU.
+    #[error("{0}")]
+    Integration(String),
+    /// Connections the engine cannot order or transfer.
+    #[error("{0}")]
+    Schedule(String),
+    /// Writing the results.
+    #[error("{}: {what}: {source}", path.display())]
+    Results { path: PathBuf, what: &'static str, source: std::io::Error },
+    /// Ctrl-C: the rows up to `t` are kept.
+    #[error("interrupted (Ctrl-C) at t = {t} s")]
+    Interrupted { t: f64 },
+}
+
+pub type Result<T, E = Error> = std::result::Result<T, E>;

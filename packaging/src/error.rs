@@ -1,0 +1,35 @@
+//! What can stop packaging, typed; each message names the file at fault.
+
+use crate::binaries::BinaryError;
+use crate::build::BuildError;
+use crate::merge::MergeError;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("{}: {what}: {source}", path.display())]
+    Io { path: PathBuf, what: &'static str, source: std::io::Error },
+    /// A built or merged binary that is not fit to ship.
+    #[error("{}: {source}", path.display())]
+    Binary { path: PathBuf, source: BinaryError },
+    #[error(transparent)]
+    Build(#[from] BuildError),
+    #[error(transparent)]
+    Merge(#[from] MergeError),
+    /// A system file, read with the engine's rules.
+    #[error(transparent)]
+    System(#[from] system_format::Error),
+    /// An instance whose FMU packaging does not build.
+    #[error("{at}: `{file}` is not one of the FMUs packaging builds")]
+    UnknownFmu { at: system_format::Location, file: String },
+    /// Writing XML (a model description, SSP or OSP file).
+    #[error("{what}: {reason}")]
+    Xml { what: String, reason: String },
+    #[error("{}: zip: {reason}", path.display())]
+    Zip { path: PathBuf, reason: String },
+}
+
+/// An I/O error on `path`, for `map_err`.
+pub(crate) fn io<'a>(path: &'a Path, what: &'static str) -> impl FnOnce(std::io::Error) -> Error + 'a {
+    move |source| Error::Io { path: path.to_path_buf(), what, source }
+}
