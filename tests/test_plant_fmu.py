@@ -218,8 +218,10 @@ def test_debug_logging_categories(plant_dir):
     s.fmu.setDebugLogging(True, ["logCalls"])
     s.fmu.setupExperiment(startTime=0.0)
     assert any(r[3] == "logCalls" and "fmi2SetupExperiment" in r[4] for r in s.log.records)
-    n = len(s.log.records)
     s.fmu.setDebugLogging(False, [])
+    # the call that turns logging off is itself logged, as it is received
+    assert "fmi2SetDebugLogging(loggingOn=0" in s.log.records[-1][4]
+    n = len(s.log.records)
     s.fmu.enterInitializationMode()
     assert len(s.log.records) == n, "logging off: no debug messages"
     s.fmu.exitInitializationMode()
