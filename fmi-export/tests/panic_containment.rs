@@ -3,7 +3,7 @@
 
 use fmi_export::fmi2::types::*;
 use fmi_export::{Events, FmuModel};
-use model_description::{DefaultExperiment, Interface, ModelInfo, Variable};
+use model_description::{Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 use std::ffi::CString;
 
@@ -13,14 +13,7 @@ struct Panicky {
 }
 
 impl Interface for Panicky {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "Panicky",
-        model_identifier: "Panicky",
-        description: "",
-        author: "",
-        version: "0",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
-    };
+    const INFO: ModelInfo = ModelInfo::named("Panicky");
     const VARIABLES: &'static [Variable<Self>] =
         &[Variable::real_output("x", 1, None, "", |m: &Panicky| m.x)];
 }

@@ -21,18 +21,14 @@ fn check(name: &str, text: &str) -> Result<(), TestCaseError> {
     }
 }
 
-fn mutate(base: &str, edits: &[(usize, u8, char)]) -> String {
+/// Replace a few ranges of the mission (by character) with short pieces
+/// of TOML punctuation: a splice can cut a key, a string or a table header.
+fn splice(base: &str, cuts: &[(usize, usize, String)]) -> String {
     let mut chars: Vec<char> = base.chars().collect();
-    for &(at, kind, c) in edits {
-        let i = at % (chars.len() + 1);
-        match kind % 3 {
-            0 if i < chars.len() => chars[i] = c,
-            1 => chars.insert(i, c),
-            _ if i < chars.len() => {
-                chars.remove(i);
-            }
-            _ => {}
-        }
+    for (at, len, piece) in cuts {
+        let start = at % (chars.len() + 1);
+        let end = (start + len % 4).min(chars.len());
+        chars.splice(start..end, piece.chars());
     }
     chars.into_iter().collect()
 }
@@ -48,8 +44,7 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(300))]
     #[test]
-    fn mutated_missions_never_panic(edits in prop::collection::vec((any::<usize>(), any::<u8>(),
-                                        prop::sample::select(vec!['=', '"', '[', ']', '.', '\n', 'x', '0', '-', ' '])), 1..5)) {
-        check("mutated", &mutate(&common::paper(), &edits))?;
+    fn mutated_missions_never_panic(cuts in prop::collection::vec((any::<usize>(), any::<usize>(), "[=\"\\[\\].\nx0\\- ]{0,2}"), 1..5)) {
+        check("mutated", &splice(&common::paper(), &cuts))?;
     }
 }

@@ -36,9 +36,9 @@ struct Root {
     #[serde(rename = "@numberOfEventIndicators")]
     event_indicators: u32,
     #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
-    model_exchange: Option<ModelExchange>,
+    model_exchange: Option<InterfaceType>,
     #[serde(rename = "CoSimulation")]
-    co_simulation: CoSimulation,
+    co_simulation: InterfaceType,
     #[serde(rename = "UnitDefinitions")]
     unit_definitions: UnitDefinitions,
     #[serde(rename = "LogCategories")]
@@ -51,32 +51,19 @@ struct Root {
     model_structure: ModelStructure,
 }
 
+/// `<CoSimulation>` or `<ModelExchange>` (declared only by models with
+/// continuous states; the same binary serves both): one attribute each of
+/// their own, the rest shared.
 #[derive(Serialize)]
-struct CoSimulation {
+struct InterfaceType {
     #[serde(rename = "@modelIdentifier")]
     model_identifier: &'static str,
-    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
-    variable_step: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    no_memory_functions: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    serialize_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    directional_derivative: bool,
-}
-
-/// Declared only by models with continuous states; same binary as
-/// Co-Simulation.
-#[derive(Serialize)]
-struct ModelExchange {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'static str,
-    #[serde(rename = "@completedIntegratorStepNotNeeded")]
-    completed_step_not_needed: bool,
+    /// Co-Simulation only.
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", skip_serializing_if = "Option::is_none")]
+    variable_step: Option<bool>,
+    /// Model Exchange only.
+    #[serde(rename = "@completedIntegratorStepNotNeeded", skip_serializing_if = "Option::is_none")]
+    completed_step_not_needed: Option<bool>,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
     once_per_process: bool,
     #[serde(rename = "@canNotUseMemoryManagementFunctions")]
@@ -268,24 +255,11 @@ pub fn model_description_xml<M: Interface>(
         generation_tool: generation_tool.to_string(),
         naming: "flat",
         event_indicators: 0,
-        model_exchange: (!M::STATES.is_empty()).then_some(ModelExchange {
-            model_identifier: info.model_identifier,
-            completed_step_not_needed: true,
-            once_per_process: false,
-            no_memory_functions: true,
-            get_set_state: caps.can_get_and_set_fmu_state,
-            serialize_state: caps.can_serialize_fmu_state,
-            directional_derivative: false,
+        model_exchange: (!M::STATES.is_empty()).then_some(InterfaceType {
+            completed_step_not_needed: Some(true),
+            ..interface(info.model_identifier, caps)
         }),
-        co_simulation: CoSimulation {
-            model_identifier: info.model_identifier,
-            variable_step: true,
-            once_per_process: false,
-            no_memory_functions: true,
-            get_set_state: caps.can_get_and_set_fmu_state,
-            serialize_state: caps.can_serialize_fmu_state,
-            directional_derivative: false,
-        },
+        co_simulation: InterfaceType { variable_step: Some(true), ..interface(info.model_identifier, caps) },
         unit_definitions: unit_definitions::<M>(),
         log_categories: log_categories(),
         default_experiment: default_experiment::<M>(),
@@ -299,4 +273,18 @@ pub fn model_description_xml<M: Interface>(
     };
 
     crate::xml_document(&root).map_err(TableError)
+}
+
+/// The attributes both interfaces share.
+fn interface(model_identifier: &'static str, caps: Capabilities) -> InterfaceType {
+    InterfaceType {
+        model_identifier,
+        variable_step: None,
+        completed_step_not_needed: None,
+        once_per_process: false,
+        no_memory_functions: true,
+        get_set_state: caps.can_get_and_set_fmu_state,
+        serialize_state: caps.can_serialize_fmu_state,
+        directional_derivative: false,
+    }
 }

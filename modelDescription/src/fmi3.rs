@@ -40,9 +40,9 @@ struct Root {
     #[serde(rename = "@variableNamingConvention")]
     naming: &'static str,
     #[serde(rename = "ModelExchange", skip_serializing_if = "Option::is_none")]
-    model_exchange: Option<ModelExchange>,
+    model_exchange: Option<InterfaceType>,
     #[serde(rename = "CoSimulation")]
-    co_simulation: CoSimulation,
+    co_simulation: InterfaceType,
     #[serde(rename = "UnitDefinitions")]
     unit_definitions: UnitDefinitions,
     #[serde(rename = "TypeDefinitions", skip_serializing_if = "Option::is_none")]
@@ -57,8 +57,10 @@ struct Root {
     model_structure: ModelStructure,
 }
 
+/// `<ModelExchange>` (declared only by models with continuous states) or
+/// `<CoSimulation>`: the shared attributes, then each one's own.
 #[derive(Serialize)]
-struct ModelExchange {
+struct InterfaceType {
     #[serde(rename = "@modelIdentifier")]
     model_identifier: &'static str,
     #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
@@ -67,24 +69,15 @@ struct ModelExchange {
     get_set_state: bool,
     #[serde(rename = "@canSerializeFMUState")]
     serialize_state: bool,
-    #[serde(rename = "@needsCompletedIntegratorStep")]
-    needs_completed_step: bool,
-}
-
-#[derive(Serialize)]
-struct CoSimulation {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'static str,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canGetAndSetFMUState")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUState")]
-    serialize_state: bool,
-    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
-    variable_step: bool,
-    #[serde(rename = "@hasEventMode")]
-    has_event_mode: bool,
+    /// Model Exchange only.
+    #[serde(rename = "@needsCompletedIntegratorStep", skip_serializing_if = "Option::is_none")]
+    needs_completed_step: Option<bool>,
+    /// Co-Simulation only.
+    #[serde(rename = "@canHandleVariableCommunicationStepSize", skip_serializing_if = "Option::is_none")]
+    variable_step: Option<bool>,
+    /// Co-Simulation only.
+    #[serde(rename = "@hasEventMode", skip_serializing_if = "Option::is_none")]
+    has_event_mode: Option<bool>,
 }
 
 #[derive(Serialize)]
@@ -311,20 +304,12 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
         version: info.version,
         generation_tool: generation_tool.to_string(),
         naming: "flat",
-        model_exchange: (!M::STATES.is_empty()).then_some(ModelExchange {
-            model_identifier: info.model_identifier,
-            once_per_process: false,
-            get_set_state: caps.can_get_and_set_fmu_state,
-            serialize_state: caps.can_serialize_fmu_state,
-            needs_completed_step: false,
-        }),
-        co_simulation: CoSimulation {
-            model_identifier: info.model_identifier,
-            once_per_process: false,
-            get_set_state: caps.can_get_and_set_fmu_state,
-            serialize_state: caps.can_serialize_fmu_state,
-            variable_step: true,
-            has_event_mode: false,
+        model_exchange: (!M::STATES.is_empty())
+            .then_some(InterfaceType { needs_completed_step: Some(false), ..interface(info.model_identifier, caps) }),
+        co_simulation: InterfaceType {
+            variable_step: Some(true),
+            has_event_mode: Some(false),
+            ..interface(info.model_identifier, caps)
         },
         unit_definitions: unit_definitions::<M>(),
         type_definitions: (!types.0.is_empty()).then_some(TypeDefinitions { types: types.0 }),
@@ -334,4 +319,17 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
         model_structure: ModelStructure { outputs, derivatives: derivative_unknowns().collect(), initial_unknowns },
     };
     crate::xml_document(&root).map_err(TableError)
+}
+
+/// The attributes both interfaces share.
+fn interface(model_identifier: &'static str, caps: Capabilities) -> InterfaceType {
+    InterfaceType {
+        model_identifier,
+        once_per_process: false,
+        get_set_state: caps.can_get_and_set_fmu_state,
+        serialize_state: caps.can_serialize_fmu_state,
+        needs_completed_step: None,
+        variable_step: None,
+        has_event_mode: None,
+    }
 }

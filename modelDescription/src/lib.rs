@@ -44,6 +44,22 @@ pub struct ModelInfo {
     pub default_experiment: DefaultExperiment,
 }
 
+impl ModelInfo {
+    /// A model named `name` (also its identifier) with no description,
+    /// version "0", and a default experiment of 1 s in steps of 0.1 s: for
+    /// test models.
+    pub const fn named(name: &'static str) -> ModelInfo {
+        ModelInfo {
+            model_name: name,
+            model_identifier: name,
+            description: "",
+            author: "",
+            version: "0",
+            default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
+        }
+    }
+}
+
 /// `DefaultExperiment` of the model description.
 #[derive(Debug, Clone, Copy)]
 pub struct DefaultExperiment {

@@ -1,6 +1,6 @@
 //! GUID derivation and the FMI 2.0 table rules, on small test models.
 
-use model_description::{check_table, guid, ContinuousState, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
+use model_description::{check_table, guid, ContinuousState, Deps, Interface, ModelInfo, Variable};
 
 macro_rules! model {
     ($name:ident, $vars:expr) => {
@@ -11,14 +11,7 @@ macro_rules! model {
             b: f64,
         }
         impl Interface for $name {
-            const INFO: ModelInfo = ModelInfo {
-                model_name: "T",
-                model_identifier: "T",
-                description: "",
-                author: "",
-                version: "0",
-                default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
-            };
+            const INFO: ModelInfo = ModelInfo::named("T");
             const VARIABLES: &'static [Variable<Self>] = $vars;
         }
     };
@@ -70,14 +63,7 @@ struct WithState {
     b: f64,
 }
 impl Interface for WithState {
-    const INFO: ModelInfo = ModelInfo {
-        model_name: "S",
-        model_identifier: "S",
-        description: "",
-        author: "",
-        version: "0",
-        default_experiment: DefaultExperiment { start_time: 0.0, stop_time: 1.0, step_size: 0.1 },
-    };
+    const INFO: ModelInfo = ModelInfo::named("S");
     const VARIABLES: &'static [Variable<Self>] =
         &[Variable::real_output("b", 2, Some("m"), "", |m: &WithState| m.b).output_deps(Deps::On(&[]))];
     const STATES: &'static [ContinuousState] = &[ContinuousState::new("b", 3, 10.0)];

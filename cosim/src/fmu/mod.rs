@@ -112,12 +112,26 @@ fn archive_error(path: &Path, reason: impl Into<String>) -> Error {
     Error::Archive { path: path.to_path_buf(), reason: reason.into() }
 }
 
-fn check_binary<I: FmiImport>(import: &I, identifier: &str, path: &Path) -> Result<()> {
+/// The chosen interface's binary checked, and the model's `ModelStructure`.
+/// `identifiers`: the model identifiers of Co-Simulation and Model Exchange.
+fn prepare<I: FmiImport>(
+    import: &I,
+    path: &Path,
+    interface: Interface,
+    identifiers: [&Option<&String>; 2],
+) -> Result<structure::Structure> {
+    let chosen = match interface {
+        Interface::CoSimulation => identifiers[0],
+        Interface::ModelExchange => identifiers[1],
+    };
+    let Some(identifier) = chosen else {
+        return Err(archive_error(path, format!("the FMU has no {} interface", interface_word(interface))));
+    };
     let binary = import.shared_lib_path(identifier).map_err(|e| archive_error(path, e.to_string()))?;
     if !import.archive_path().join(&binary).exists() {
         return Err(archive_error(path, format!("no binary for this platform: the archive has no {}", binary.display())));
     }
-    Ok(())
+    structure(import.archive_path(), path)
 }
 
 fn interface_word(i: Interface) -> &'static str {
@@ -125,6 +139,18 @@ fn interface_word(i: Interface) -> &'static str {
         Interface::CoSimulation => "Co-Simulation",
         Interface::ModelExchange => "Model Exchange",
     }
+}
+
+/// The typed get/set of the backend, a failure reported with the FMU's
+/// logged reason.
+macro_rules! typed_access {
+    ($($(#[$doc:meta])* $name:ident($values:ident: $ty:ty);)*) => {$(
+        $(#[$doc])*
+        #[inline(always)]
+        pub fn $name(&mut self, vrs: &[u32], $values: $ty) -> Result<()> {
+            self.backend.$name(vrs, $values).map_err(|e| self.fail("", e))
+        }
+    )*};
 }
 
 impl Fmu {
@@ -156,15 +182,8 @@ impl Fmu {
         let import: Fmi2Import = fmi::import::from_path(path)
             .map_err(|e| archive_error(path, format!("cannot load as an FMI 2.0 FMU: {e}")))?;
         let md = import.model_description();
-        let identifier = match opts.interface {
-            Interface::CoSimulation => md.co_simulation.as_ref().map(|i| i.model_identifier.clone()),
-            Interface::ModelExchange => md.model_exchange.as_ref().map(|i| i.model_identifier.clone()),
-        };
-        let Some(identifier) = identifier else {
-            return Err(archive_error(path, format!("the FMU has no {} interface", interface_word(opts.interface))));
-        };
-        check_binary(&import, &identifier, path)?;
-        let st = structure(import.archive_path(), path)?;
+        let identifiers = [&md.co_simulation.as_ref().map(|i| &i.model_identifier), &md.model_exchange.as_ref().map(|i| &i.model_identifier)];
+        let st = prepare(&import, path, opts.interface, identifiers)?;
         let vars = md
             .model_variables
             .variables
@@ -206,15 +225,8 @@ impl Fmu {
         let import: Fmi3Import = fmi::import::from_path(path)
             .map_err(|e| archive_error(path, format!("cannot load as an FMI 3.0 FMU: {e}")))?;
         let md = import.model_description();
-        let identifier = match opts.interface {
-            Interface::CoSimulation => md.co_simulation.as_ref().map(|i| i.model_identifier.clone()),
-            Interface::ModelExchange => md.model_exchange.as_ref().map(|i| i.model_identifier.clone()),
-        };
-        let Some(identifier) = identifier else {
-            return Err(archive_error(path, format!("the FMU has no {} interface", interface_word(opts.interface))));
-        };
-        check_binary(&import, &identifier, path)?;
-        let st = structure(import.archive_path(), path)?;
+        let identifiers = [&md.co_simulation.as_ref().map(|i| &i.model_identifier), &md.model_exchange.as_ref().map(|i| &i.model_identifier)];
+        let st = prepare(&import, path, opts.interface, identifiers)?;
         let mut vars = Vec::new();
         for (v, a) in md.model_variables.variables.iter().zip(md.model_variables.iter_abstract()) {
             use fmi::fmi3::schema::Variable as V;
@@ -326,34 +338,14 @@ impl Fmu {
         self.backend.exit_initialization().map_err(|e| self.fail("", e))
     }
 
-    #[inline(always)]
-    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<()> {
-        self.backend.get_real(vrs, out).map_err(|e| self.fail("", e))
-    }
-
-    #[inline(always)]
-    pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<()> {
-        self.backend.set_real(vrs, values).map_err(|e| self.fail("", e))
-    }
-
-    #[inline(always)]
-    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
-        self.backend.get_integer(vrs, out).map_err(|e| self.fail("", e))
-    }
-
-    #[inline(always)]
-    pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
-        self.backend.set_integer(vrs, values).map_err(|e| self.fail("", e))
-    }
-
-    #[inline(always)]
-    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<()> {
-        self.backend.get_boolean(vrs, out).map_err(|e| self.fail("", e))
-    }
-
-    #[inline(always)]
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[i32]) -> Result<()> {
-        self.backend.set_boolean(vrs, values).map_err(|e| self.fail("", e))
+    typed_access! {
+        get_real(out: &mut [f64]);
+        set_real(values: &[f64]);
+        get_integer(out: &mut [i32]);
+        set_integer(values: &[i32]);
+        /// FMI 2.0 booleans as C ints, as the `fmi` crate takes them.
+        get_boolean(out: &mut [i32]);
+        set_boolean(values: &[i32]);
     }
 
     #[inline(always)]
