@@ -23,7 +23,8 @@ import tempfile
 import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
-DEFAULT_MASTER = ROOT / "target" / "release" / "gannet-master"
+# cargo's target directory: CARGO_TARGET_DIR if set, else target/ here
+DEFAULT_MASTER = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", ROOT / "target")) / "release" / "gannet-master"
 
 
 def total_runs(master, campaign):

@@ -2,6 +2,7 @@
 
 import ctypes
 import functools
+import json
 import pathlib
 import subprocess
 
@@ -111,3 +112,13 @@ def status_of(call, *args):
         return 0
     except FMICallException as e:
         return e.status
+
+
+@functools.cache
+def master_binary():
+    """The release `gannet-master`, built now, found in cargo's target
+    directory (which honours CARGO_TARGET_DIR and .cargo/config)."""
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "master"], cwd=ROOT, check=True)
+    meta = subprocess.run(["cargo", "metadata", "--format-version", "1", "--no-deps"],
+                          cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    return pathlib.Path(json.loads(meta)["target_directory"]) / "release" / "gannet-master"

@@ -118,7 +118,7 @@ def test_malformed_waypoints_are_refused_with_the_position(autopilot_dir):
     ap = Slave(autopilot_dir)
     vr = ap.vr["waypoints"]
     assert status_of(ap.fmu.setString, [vr], ["0,0,5; 0,x,10"]) == 3
-    assert "way-point 2 (character 10): `x` is not a number" in ap.log.last()
+    assert "way-point 1 (counted from 0, as waypoint_index), character 10 (counted from 1): `x` is not a number" in ap.log.last()
     assert status_of(ap.fmu.setString, [vr], ["0,0,5"]) == 3
     assert "at least 2" in ap.log.last()
     assert status_of(ap.fmu.setString, [vr], ["0,0,5; inf,0,0"]) == 3

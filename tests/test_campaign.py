@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from helpers import ROOT
+from helpers import ROOT, master_binary
 
 SMOKE = ROOT / "campaigns" / "smoke.toml"
 sys.path.insert(0, str(ROOT / "campaigns"))
@@ -17,8 +17,7 @@ sys.path.insert(0, str(ROOT / "campaigns"))
 
 @pytest.fixture(scope="module")
 def master():
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "master"], cwd=ROOT, check=True)
-    return ROOT / "target" / "release" / "gannet-master"
+    return master_binary()
 
 
 def local_run(master, out, *extra):

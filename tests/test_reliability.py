@@ -15,7 +15,7 @@ import pytest
 
 import fuzz_calls
 from conftest import AUTOPILOT_FMU, DIST, PLANT_FMU, require
-from helpers import ROOT, Slave, real_names, status_of
+from helpers import ROOT, Slave, master_binary, real_names, status_of
 
 FMUS = ["GannetPlant", "MracAutopilot"]
 
@@ -51,15 +51,17 @@ def test_random_calls_under_valgrind_touch_no_invalid_memory(name, tmp_path):
 
 @pytest.mark.skipif(shutil.which("valgrind") is None, reason="valgrind is not installed")
 def test_full_mission_under_valgrind_has_no_error_and_no_leak(tmp_path):
-    subprocess.run(["cargo", "build", "--release", "-q", "-p", "master"], cwd=ROOT, check=True)
+    master = master_binary()
     log = tmp_path / "vg.log"
     r = subprocess.run(["valgrind", "--tool=memcheck", "--leak-check=full", "--error-exitcode=99",
                         "--errors-for-leak-kinds=definite,indirect", f"--log-file={log}",
-                        str(ROOT / "target" / "release" / "gannet-master"), "run", "--no-plots",
+                        str(master), "run", "--no-plots",
                         "--out", str(tmp_path / "out"), str(ROOT / "missions" / "paper.toml")],
                        capture_output=True, text=True)
+    # a failure to start (no valgrind log at all) is reported as itself
+    assert log.exists(), f"valgrind wrote no log (exit {r.returncode}): {r.stderr[-3000:]}"
     text = log.read_text()
-    assert r.returncode == 0, text[-3000:]
+    assert r.returncode == 0, text[-3000:] + r.stderr[-2000:]
     assert "mission complete" in r.stdout
     assert "ERROR SUMMARY: 0 errors" in text
     assert re.search(r"definitely lost: 0 bytes", text) and re.search(r"indirectly lost: 0 bytes", text)

@@ -1,7 +1,7 @@
 //! FMU log messages. The `fmi` crate hands the FMUs' logger callbacks to the
 //! `log` crate; this logger keeps the latest error so that a failed call can
-//! be reported with the FMU's own reason, and prints warnings and errors to
-//! stderr. FMI 2.0 messages carry the instance name (the record's target);
+//! be reported with the FMU's own reason (errors are said once, there), and
+//! prints warnings to stderr (every message with `--verbose`). FMI 2.0 messages carry the instance name (the record's target);
 //! the crate's FMI 3.0 callback has no instance to name (its target is the
 //! category), so the latest error logged on the calling thread stands in.
 //! Both are kept per thread: FMU calls are synchronous, on the thread that
@@ -37,7 +37,9 @@ impl log::Log for Capture {
             BY_INSTANCE.with(|m| m.borrow_mut().insert(record.target().to_string(), msg.clone()));
             LATEST.with(|l| *l.borrow_mut() = Some(msg.clone()));
         }
-        if record.level() <= log::Level::Warn || self.verbose {
+        // an error is said once, in the message of the call that failed
+        // (which takes it); warnings as they come; everything with -v
+        if record.level() == log::Level::Warn || self.verbose {
             eprintln!("[{} {}] {msg}", record.level(), record.target());
         }
     }

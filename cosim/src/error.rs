@@ -20,6 +20,10 @@ pub enum Error {
     /// An FMI call that failed, with the FMU's own logged reason.
     #[error("{instance} ({}): {call} {what}failed: {reason}", path.display())]
     Call { instance: String, path: PathBuf, call: String, what: String, reason: String },
+    /// A parameter the FMU refused, with where it was given (the system
+    /// file's line and column, or the command-line argument).
+    #[error("{origin}: {error}")]
+    Given { origin: String, error: Box<Error> },
     /// A value that does not fit the variable it is set to.
     #[error("{instance}.{variable} {reason}")]
     Value { instance: String, variable: String, reason: String },

@@ -71,7 +71,12 @@ fn record_groups(sys: &System) -> Vec<RecordGroup> {
 /// Set parameters, then set up, enter and exit initialization mode.
 pub fn initialize(sys: &mut System) -> Result<BTreeMap<String, f64>> {
     for (port, value) in sys.parameters.clone() {
-        sys.fmus[port.fmu].set_value(&port.var, &value)?;
+        if let Err(error) = sys.fmus[port.fmu].set_value(&port.var, &value) {
+            return Err(match sys.origins.get(&(port.fmu, port.var.ty, port.var.vr)) {
+                Some(origin) => Error::Given { origin: origin.clone(), error: Box::new(error) },
+                None => error,
+            });
+        }
     }
     let (start, stop) = (sys.start_time, sys.stop_time);
     for f in &mut sys.fmus {
@@ -148,6 +153,19 @@ fn read_row(sys: &mut System, groups: &[RecordGroup], row: &mut [f64], real: &mu
     Ok(())
 }
 
+/// The communication point t_k as the decimal the user meant, for the
+/// recorded time column: t0 + k·h rounded to the decimals of h (h = 0.01
+/// gives k/100, so 264.09 and not 264.09000000000003). The FMUs are
+/// stepped at t0 + k·h itself, which differs from it by at most an ulp or
+/// two, well inside every FMU's tolerance on the communication point.
+pub fn communication_time(t0: f64, h: f64, k: usize) -> f64 {
+    let t = t0 + k as f64 * h;
+    match (0..=12).map(|d| 10f64.powi(d)).find(|scale| (h * scale).round() / scale == h) {
+        Some(scale) => (t * scale).round() / scale,
+        None => t,
+    }
+}
+
 /// Initialize and run to the stop condition or the stop time, keeping the
 /// rows in memory and also writing them to `sink` if given.
 pub fn run(sys: &mut System, sink: Option<&mut dyn Recorder>, progress: Option<&indicatif::ProgressBar>) -> Result<Outcome> {
@@ -185,7 +203,8 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
     };
     for k in 0..=n_max {
         let t = t0 + k as f64 * h;
-        row[0] = t;
+        row[0] = communication_time(t0, h, k);
+        let t_decimal = row[0];
         let step = (|| -> Result<bool> {
             transfer(sys, &batches, &mut real, &mut int)?;
             read_row(sys, &groups, &mut row, &mut real, &mut int)?;
@@ -204,7 +223,7 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
             Ok(stop) => stop,
             Err(e) => {
                 recorder.flush()?;
-                return Ok(ended(false, t, k, Some(e)));
+                return Ok(ended(false, t_decimal, k, Some(e)));
             }
         };
         recorder.row(&row)?;
@@ -213,12 +232,12 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
             for f in &mut sys.fmus {
                 f.terminate();
             }
-            return Ok(ended(stop, t, k, None));
+            return Ok(ended(stop, t_decimal, k, None));
         }
         for f in &mut sys.fmus {
             if let Err(e) = f.do_step(t, h) {
                 recorder.flush()?;
-                return Ok(ended(false, t, k, Some(e)));
+                return Ok(ended(false, t_decimal, k, Some(e)));
             }
         }
         if let Some(p) = progress {
@@ -228,8 +247,8 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
         }
         if INTERRUPTED.load(Ordering::Relaxed) {
             recorder.flush()?;
-            let e = Error::Interrupted { t: t + h };
-            return Ok(ended(false, t + h, k + 1, Some(e)));
+            let t_next = communication_time(t0, h, k + 1);
+            return Ok(ended(false, t_next, k + 1, Some(Error::Interrupted { t: t_next })));
         }
     }
     unreachable!("the loop returns at k = n_max")

@@ -4,8 +4,11 @@
 
 use crate::fmu::{Fmu, LoadOptions, Tolerance, Value, VarInfo, VarType};
 use crate::error::{Error, Result};
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
-use system_format::{resolve, Model, Source, SystemFile};
+use system_format::{resolve_with, Model, Source, SystemFile};
+
+pub use system_format::Overrides;
 
 /// A variable of one instance: index into `System::fmus` and its info.
 #[derive(Debug, Clone)]
@@ -27,6 +30,9 @@ pub struct System {
     pub step: f64,
     pub fmus: Vec<Fmu>,
     pub parameters: Vec<(Port, Value)>,
+    /// Where the file or the command line gave a parameter, by instance,
+    /// type and value reference: the prefix of a message about it.
+    pub origins: HashMap<(usize, VarType, u32), String>,
     pub connections: Vec<Connection>,
     pub stop_when: Option<Port>,
     pub record: Vec<Port>,
@@ -36,6 +42,12 @@ impl System {
     /// Read and check a system file, load its FMUs, resolve every name
     /// (with `system_format`, as packaging does).
     pub fn load(path: &Path) -> Result<System> {
+        Self::load_with(path, &Overrides::default())
+    }
+
+    /// [`System::load`], with values given outside the file (`--set`,
+    /// `--stop-time`) in place of the file's.
+    pub fn load_with(path: &Path, overrides: &Overrides) -> Result<System> {
         let (file, text) = SystemFile::read(path)?;
         let src = Source { path, text: &text };
         file.times(&src)?; // before any FMU is opened
@@ -50,9 +62,10 @@ impl System {
         }
         let models: Vec<Model<'_, VarInfo>> =
             fmus.iter().map(|f| Model { model_name: &f.model_name, vars: &f.vars }).collect();
-        let r = resolve(&file, &src, &models)?;
+        let r = resolve_with(&file, &src, &models, overrides)?;
         let port = |p: system_format::Port| Port { fmu: p.instance, var: fmus[p.instance].vars[p.var].clone() };
-        let parameters = r.parameters.iter().map(|(p, v)| (port(*p), v.clone())).collect();
+        let parameters: Vec<(Port, Value)> = r.parameters.iter().map(|(p, v)| (port(*p), v.clone())).collect();
+        let origins = parameters.iter().zip(&r.origins).map(|((p, _), o)| ((p.fmu, p.var.ty, p.var.vr), o.clone())).collect();
         let connections = r.connections.iter().map(|&(from, to)| Connection { from: port(from), to: port(to) }).collect();
         let stop_when = r.stop_when.map(port);
         let record = match &r.record {
@@ -70,6 +83,7 @@ impl System {
             step: r.step,
             fmus,
             parameters,
+            origins,
             connections,
             stop_when,
             record,

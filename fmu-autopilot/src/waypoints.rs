@@ -7,9 +7,14 @@ use crate::Vector3;
 pub const PAPER_MISSION: &str =
     "0,0,5; 0,0,10; 50,0,10; 80,30,10; 80,80,10; 30,80,10; 10,50,10; 10,-10,10; 10,10,15";
 
-/// Parse way-points. Errors name the way-point (1-based) and the character
-/// position (1-based, in characters, not bytes) of the fault. A trailing
-/// `;` is accepted.
+/// Where a fault is, counted as the message says.
+fn at(index: usize, character: usize) -> String {
+    format!("way-point {index} (counted from 0, as waypoint_index), character {character} (counted from 1):")
+}
+
+/// Parse way-points. Errors name the way-point as `waypoint_index` counts
+/// (from 0) and the character position of the fault (from 1, in
+/// characters, not bytes), and say so. A trailing `;` is accepted.
 pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
     // positions are tracked as byte offsets and reported as characters
     let chars = |byte: usize| text[..byte.min(text.len())].chars().count() + 1;
@@ -22,7 +27,7 @@ pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
         if item.trim().is_empty() && i + 1 == items.len() && i > 0 {
             break; // trailing ';'
         }
-        let n = i + 1;
+        let n = i;
         let mut coords = Vec::new();
         let mut c_off = start;
         for field in item.split(',') {
@@ -30,22 +35,18 @@ pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
             c_off += field.len() + 1;
             let f = field.trim();
             if f.is_empty() {
-                return Err(format!("way-point {n} (character {pos}): empty coordinate"));
+                return Err(format!("{} empty coordinate", at(n, pos)));
             }
             let value: f64 = f
                 .parse()
-                .map_err(|_| format!("way-point {n} (character {pos}): `{f}` is not a number"))?;
+                .map_err(|_| format!("{} `{f}` is not a number", at(n, pos)))?;
             if !value.is_finite() {
-                return Err(format!("way-point {n} (character {pos}): `{f}` is not finite"));
+                return Err(format!("{} `{f}` is not finite", at(n, pos)));
             }
             coords.push(value);
         }
         if coords.len() != 3 {
-            return Err(format!(
-                "way-point {n} (character {}): {} coordinates, expected 3 (x,y,z)",
-                chars(start),
-                coords.len()
-            ));
+            return Err(format!("{} {} coordinates, expected 3 (x,y,z)", at(n, chars(start)), coords.len()));
         }
         points.push(Vector3::new(coords[0], coords[1], coords[2]));
     }

@@ -13,8 +13,8 @@ fn check(text: &str) -> Result<(), TestCaseError> {
             Ok(())
         }
         Ok(Err(e)) => {
-            if let Some(rest) = e.split("(character ").nth(1) {
-                let pos: usize = rest.split(')').next().unwrap().parse().unwrap();
+            if let Some(rest) = e.split(", character ").nth(1) {
+                let pos: usize = rest.split(' ').next().unwrap().parse().unwrap();
                 prop_assert!(pos >= 1 && pos <= text.chars().count() + 1, "{e} for {text:?}");
                 prop_assert!(e.starts_with("way-point "), "{e}");
             } else {

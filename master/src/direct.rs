@@ -18,12 +18,11 @@ pub fn run(plant: PlantParams, config: AutopilotConfig, h: f64, stop_time: f64, 
     let mut events = Vec::new();
     let mut row = [0.0; 30];
     for k in 0..=n_max {
-        let t = k as f64 * h;
         let t_model = if k == 0 { 0.0 } else { (k - 1) as f64 * h + h };
         let m = Measurement { eta: plant.eta, nu: plant.nu };
         events.clear();
         let c = ap.command(t_model, &m, &mut events);
-        row[0] = t;
+        row[0] = cosim::communication_time(0.0, h, k);
         row[1..7].copy_from_slice(plant.eta.as_slice());
         row[7..13].copy_from_slice(plant.nu.as_slice());
         row[13..16].copy_from_slice(&c.tau());
@@ -34,7 +33,7 @@ pub fn run(plant: PlantParams, config: AutopilotConfig, h: f64, stop_time: f64, 
         row[27] = ap.mission_complete() as u8 as f64;
         record(&row[..28]);
         if ap.mission_complete() || k == n_max {
-            return (ap.mission_complete(), t);
+            return (ap.mission_complete(), row[0]);
         }
         ap.step(&c, h);
         let tau = Vector6::new(c.surge.tau, 0.0, c.heave.tau, 0.0, 0.0, c.yaw.tau);

@@ -15,6 +15,7 @@
 pub mod bench;
 pub mod campaign;
 pub mod direct;
+pub mod info;
 pub mod plots;
 pub mod simulate;
 pub mod summary;
@@ -34,8 +35,14 @@ pub struct RunFiles {
 /// Load a system, run it, write `results.csv` (as it goes), `summary.json`
 /// and the plots into `out`. An FMU failure still writes the rows and the
 /// summary, then returns the error.
-pub fn run_system(system_file: &Path, out: &Path, plots: bool, progress: bool) -> Result<(summary::Summary, RunFiles)> {
-    let mut sys = system::System::load(system_file)?;
+pub fn run_system(
+    system_file: &Path,
+    overrides: &system::Overrides,
+    out: &Path,
+    plots: bool,
+    progress: bool,
+) -> Result<(summary::Summary, RunFiles)> {
+    let mut sys = system::System::load_with(system_file, overrides)?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     let csv = out.join("results.csv");
     let mut sink = record::CsvSink::create(&csv, &cosim::columns(&sys))?;

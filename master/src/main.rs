@@ -27,13 +27,33 @@ enum Command {
         /// Do not write the SVG plots
         #[arg(long)]
         no_plots: bool,
+        /// Set a parameter or input before the run, in place of the file's
+        /// value, with the file's checks (repeatable), e.g. --set plant.m_x=60
+        /// or --set "autopilot.waypoints=0,0,5; 20,0,5"
+        #[arg(long = "set", value_name = "INSTANCE.VAR=VALUE")]
+        sets: Vec<String>,
+        /// End the run at this time (s) instead of the file's stop_time
+        #[arg(long, value_name = "SECONDS")]
+        stop_time: Option<f64>,
     },
+    /// List an FMU's variables: causality, variability, type, unit, start, description
+    Info(master::info::Args),
     /// Simulate one FMU alone with inputs from a CSV, like `fmpy simulate`
     Simulate(master::simulate::Args),
     /// Benchmark: the paper mission through FMI against direct calls of the model crates
     Bench(master::bench::Args),
     /// Run a campaign (many missions over drawn parameters) on every core
     Campaign(master::campaign::Args),
+}
+
+/// `INSTANCE.VAR=VALUE` pairs of `--set`.
+fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, String> {
+    sets.iter()
+        .map(|s| match s.split_once('=') {
+            Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.to_string())),
+            _ => Err(format!("--set {s}: expected INSTANCE.VAR=VALUE")),
+        })
+        .collect()
 }
 
 fn main() -> ExitCode {
@@ -43,11 +63,18 @@ fn main() -> ExitCode {
     // and the summary are written, and the exit status is non-zero.
     let _ = ctrlc::set_handler(|| cosim::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
     let result = match cli.command {
-        Command::Run { system, out, no_plots } => {
+        Command::Run { system, out, no_plots, sets, stop_time } => {
             let stem = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
             let out = out.unwrap_or_else(|| PathBuf::from("results").join(stem));
             let progress = std::io::stdout().is_terminal();
-            master::run_system(&system, &out, !no_plots, progress).map(|(summary, files)| {
+            let overrides = match parse_sets(&sets) {
+                Ok(sets) => master::system::Overrides { sets, stop_time },
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
+            master::run_system(&system, &overrides, &out, !no_plots, progress).map(|(summary, files)| {
                 print!("{}", summary.text());
                 println!("wrote {}", files.csv.display());
                 println!("wrote {}", files.summary.display());
@@ -56,6 +83,7 @@ fn main() -> ExitCode {
                 }
             })
         }
+        Command::Info(args) => master::info::main(args),
         Command::Simulate(args) => master::simulate::main(args),
         Command::Bench(args) => master::bench::main(args),
         Command::Campaign(args) => master::campaign::main(args),

@@ -11,7 +11,9 @@ use std::path::PathBuf;
 pub struct Args {
     /// The FMU to simulate
     fmu: PathBuf,
-    /// Input table: a `time` column and columns named like the FMU's inputs
+    /// Input table: a `time` column and columns named like the FMU's inputs;
+    /// a row holds from its time on. Without it every input keeps its start
+    /// value (see `gannet-master info`) or its --set value
     #[arg(long)]
     input: Option<PathBuf>,
     /// Stop time (s)
@@ -100,7 +102,8 @@ pub fn main(args: Args) -> Result<()> {
             }
         }
         fmu.get_real(&vrs, &mut values)?;
-        writeln!(out, "{t:?},{}", values.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","))?;
+        let t_decimal = cosim::communication_time(0.0, args.step, k);
+        writeln!(out, "{t_decimal:?},{}", values.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","))?;
         if k < n {
             fmu.do_step(t, args.step)?;
         }

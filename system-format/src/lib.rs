@@ -19,5 +19,5 @@ pub mod resolve;
 pub mod source;
 
 pub use file::{InstanceSpec, SystemFile};
-pub use resolve::{resolve, Causality, Interface, Model, Port, Resolved, Solver, Value, Var, VarType};
+pub use resolve::{resolve, resolve_with, Causality, Interface, Model, Overrides, Port, Resolved, Solver, Value, Var, VarType};
 pub use source::{Error, Location, Source};

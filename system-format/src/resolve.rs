@@ -39,6 +39,18 @@ pub enum Value {
     String(String),
 }
 
+impl std::fmt::Display for Value {
+    /// As a user writes it: numbers and booleans bare, strings quoted.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Value::Real(x) => write!(f, "{x}"),
+            Value::Integer(i) => write!(f, "{i}"),
+            Value::Boolean(b) => write!(f, "{b}"),
+            Value::String(s) => write!(f, "\"{s}\""),
+        }
+    }
+}
+
 /// Which of an FMU's interfaces to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -91,8 +103,12 @@ pub struct Resolved {
     pub start_time: f64,
     pub stop_time: f64,
     pub step: f64,
-    /// Values to set before initialization, in the file's order.
+    /// Values to set before initialization, in the file's order, then the
+    /// overrides'.
     pub parameters: Vec<(Port, Value)>,
+    /// Where each of `parameters` was given: `file:line:column`, or the
+    /// command-line argument.
+    pub origins: Vec<String>,
     /// (from an output, to an input): the explicit ones first, then those
     /// `connect_by_name` made.
     pub connections: Vec<(Port, Port)>,
@@ -116,8 +132,80 @@ fn position<V: Var>(vars: &[V], name: &str) -> Option<usize> {
     vars.iter().position(|v| v.name() == name)
 }
 
+/// Values given outside the file, e.g. on the command line; they take the
+/// place of the file's.
+#[derive(Debug, Clone, Default)]
+pub struct Overrides {
+    /// `(instance.variable, value as text)`: a parameter or input, the text
+    /// read as the variable's type (a String's text as it is).
+    pub sets: Vec<(String, String)>,
+    pub stop_time: Option<f64>,
+}
+
 /// Resolve `file` against `models`, one per instance in the file's order.
 pub fn resolve<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]) -> Result<Resolved, Error> {
+    resolve_with(file, src, models, &Overrides::default())
+}
+
+/// [`resolve`], then apply `overrides` with the same checks as the file's.
+pub fn resolve_with<V: Var>(
+    file: &SystemFile,
+    src: &Source,
+    models: &[Model<'_, V>],
+    overrides: &Overrides,
+) -> Result<Resolved, Error> {
+    let mut r = resolve_file(file, src, models)?;
+    if let Some(stop) = overrides.stop_time {
+        if !(stop > r.start_time && stop.is_finite()) {
+            let message = format!("stop_time must be after start_time ({} s)", r.start_time);
+            return Err(Error::Argument { argument: format!("--stop-time {stop}"), message });
+        }
+        r.stop_time = stop;
+    }
+    for (target, text) in &overrides.sets {
+        let fail = |message: String| Error::Argument { argument: format!("--set {target}={text}"), message };
+        let (port, value) = parameter_from_text(models, &r.instances, target, text).map_err(fail)?;
+        let origin = format!("--set {target}={text}");
+        match r.parameters.iter().position(|(p, _)| *p == port) {
+            Some(i) => (r.parameters[i].1, r.origins[i]) = (value, origin),
+            None => {
+                r.parameters.push((port, value));
+                r.origins.push(origin);
+            }
+        }
+    }
+    Ok(r)
+}
+
+/// `instance.variable` = `text`, checked as a parameter of the file is.
+fn parameter_from_text<V: Var>(models: &[Model<'_, V>], names: &[String], target: &str, text: &str) -> Result<(Port, Value), String> {
+    let (inst, name) = target.split_once('.').ok_or_else(|| format!("`{target}` is not `instance.variable`"))?;
+    let instance = names
+        .iter()
+        .position(|n| n == inst)
+        .ok_or_else(|| format!("unknown instance `{inst}` (instances: {})", names.join(", ")))?;
+    let m = &models[instance];
+    let var = position(m.vars, name).ok_or_else(|| format!("instance `{inst}` ({}) has no variable `{name}`", m.model_name))?;
+    let v = &m.vars[var];
+    if !matches!(v.causality(), Causality::Parameter | Causality::Input) {
+        return Err(format!("`{target}` is not a parameter or input"));
+    }
+    let t = text.trim();
+    let value = match v.ty() {
+        VarType::Real => t.parse().ok().map(Value::Real),
+        VarType::Integer => t.parse().ok().map(Value::Integer),
+        VarType::Boolean => match t {
+            "true" | "1" => Some(Value::Boolean(true)),
+            "false" | "0" => Some(Value::Boolean(false)),
+            _ => None,
+        },
+        VarType::String => Some(Value::String(text.to_string())),
+    };
+    let value = value.ok_or_else(|| format!("`{target}` is {:?}; `{text}` is not one", v.ty()))?;
+    Ok((Port { instance, var }, value))
+}
+
+fn resolve_file<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]) -> Result<Resolved, Error> {
     let (start_time, stop_time, step) = file.times(src)?;
     let names: Vec<String> = file.instances.keys().map(|k| k.get_ref().clone()).collect();
     assert_eq!(names.len(), models.len(), "one model per instance");
@@ -136,6 +224,7 @@ pub fn resolve<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>])
     };
 
     let mut parameters = Vec::new();
+    let mut origins = Vec::new();
     for (instance, inst) in file.instances.values().enumerate() {
         let m = &models[instance];
         for (key, value) in &inst.parameters {
@@ -152,6 +241,7 @@ pub fn resolve<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>])
                 return src.err(value.span(), format!("`{}.{name}` is {ty:?}; {} does not fit", names[instance], value.get_ref()));
             };
             parameters.push((p, typed));
+            origins.push(src.at(value.span()).to_string());
         }
     }
 
@@ -200,6 +290,7 @@ pub fn resolve<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>])
         stop_time,
         step,
         parameters,
+        origins,
         connections,
         stop_when,
         record,

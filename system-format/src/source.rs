@@ -28,6 +28,9 @@ pub enum Error {
     /// A fault at a place in the file.
     #[error("{at}: {message}")]
     At { at: Location, message: String },
+    /// A value given outside the file (a command-line option).
+    #[error("{argument}: {message}")]
+    Argument { argument: String, message: String },
     /// A fault of the file as a whole (no single place).
     #[error("{}: {message}", path.display())]
     File { path: PathBuf, message: String },

@@ -8,6 +8,7 @@ mod solver;
 mod structure;
 
 pub use solver::Tolerance;
+pub use structure::Listed;
 
 use crate::error::{Error, Result};
 use backend::{Backend, Failed, Integrated};
@@ -151,6 +152,45 @@ macro_rules! typed_access {
             self.backend.$name(vrs, $values).map_err(|e| self.fail("", e))
         }
     )*};
+}
+
+/// What `gannet-master info` shows of an FMU archive, read without
+/// loading its binary.
+pub struct Description {
+    pub model_name: String,
+    pub fmi_version: String,
+    pub interfaces: Vec<&'static str>,
+    pub variables: Vec<Listed>,
+}
+
+/// Read an archive's model description: its variables with causality,
+/// variability, type, unit, start and description.
+pub fn describe(path: &Path) -> Result<Description> {
+    if !path.exists() {
+        return Err(archive_error(path, "no such FMU file"));
+    }
+    let peek = fmi::import::peek_descr_path(path)
+        .map_err(|e| archive_error(path, format!("not an FMU archive with a readable modelDescription.xml: {e}")))?;
+    let interfaces = |cs: bool, me: bool| {
+        [("Co-Simulation", cs), ("Model Exchange", me)].into_iter().filter(|x| x.1).map(|x| x.0).collect()
+    };
+    let (import, interfaces, model_name) = if peek.fmi_version.starts_with("3.") {
+        let import: Fmi3Import = fmi::import::from_path(path).map_err(|e| archive_error(path, e.to_string()))?;
+        let md = import.model_description();
+        let (i, name) = (interfaces(md.co_simulation.is_some(), md.model_exchange.is_some()), md.model_name.clone());
+        (Import::Fmi3(import), i, name)
+    } else {
+        let import: Fmi2Import = fmi::import::from_path(path).map_err(|e| archive_error(path, e.to_string()))?;
+        let md = import.model_description();
+        let (i, name) = (interfaces(md.co_simulation.is_some(), md.model_exchange.is_some()), md.model_name.clone());
+        (Import::Fmi2(import), i, name)
+    };
+    let archive = match &import {
+        Import::Fmi2(i) => i.archive_path(),
+        Import::Fmi3(i) => i.archive_path(),
+    };
+    let st = structure(archive, path)?;
+    Ok(Description { model_name, fmi_version: peek.fmi_version, interfaces, variables: st.variables })
 }
 
 impl Fmu {
@@ -307,6 +347,8 @@ impl Fmu {
             _ => crate::capture::take_latest_error(),
         };
         let reason = logged.unwrap_or(detail);
+        // the layer's messages start with the call's name, already said
+        let reason = reason.strip_prefix(&format!("{call}: ")).map(str::to_string).unwrap_or(reason);
         Error::Call { instance: self.name.clone(), path: self.path.clone(), call: call.to_string(), what: what.to_string(), reason }
     }
 
@@ -325,9 +367,9 @@ impl Fmu {
                 let c = std::ffi::CString::new(s.as_str()).map_err(|_| self.value_error(var, "gets a string with a NUL byte".into()))?;
                 self.backend.set_string(&vr, &[c])
             }
-            (ty, v) => return Err(self.value_error(var, format!("is {ty:?}, but the value {v:?} is not"))),
+            (ty, v) => return Err(self.value_error(var, format!("is {ty:?}, but the value {v} is not"))),
         };
-        r.map_err(|e| self.fail(&format!("(setting {} = {value:?}) ", var.name), e))
+        r.map_err(|e| self.fail(&format!("(setting {} = {value}) ", var.name), e))
     }
 
     pub fn setup(&mut self, start: f64, stop: f64) -> Result<()> {

@@ -1,11 +1,12 @@
-//! What the master needs from `ModelStructure`, read directly with
-//! quick-xml for FMI 2.0 and FMI 3.0 alike: each output's direct
-//! dependencies and the number of continuous states.
+//! What the master needs from `modelDescription.xml` beyond the `fmi`
+//! crate's reading, read directly with quick-xml for FMI 2.0 and FMI 3.0
+//! alike: each output's direct dependencies, the number of continuous
+//! states, and every variable as `gannet-master info` lists it.
 //!
 //! Read by hand because the `fmi-schema` types make an absent
 //! `dependencies` attribute ("depends on all") and an empty one ("depends
-//! on none") the same empty list, and the master's ordering needs the
-//! difference.
+//! on none") the same empty list, which the master's ordering must tell
+//! apart, and because they drop the `unit` of an FMI 2.0 `Real`.
 
 use quick_xml::events::{BytesStart, Event};
 use std::collections::HashMap;
@@ -17,6 +18,23 @@ pub struct Structure {
     pub output_deps: HashMap<String, Option<Vec<String>>>,
     /// `Derivatives/Unknown` (FMI 2.0) or `ContinuousStateDerivative` (3.0).
     pub continuous_states: usize,
+    /// Every variable, in the file's order.
+    pub variables: Vec<Listed>,
+}
+
+/// A variable as the model description declares it, its unit resolved
+/// through its declared type.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Listed {
+    pub name: String,
+    pub value_reference: String,
+    pub causality: String,
+    pub variability: String,
+    /// FMI 2.0 Real, Integer, Boolean, String; FMI 3.0 Float64, Int32, …
+    pub ty: String,
+    pub unit: String,
+    pub start: String,
+    pub description: String,
 }
 
 fn attrs(e: &BytesStart) -> Result<HashMap<String, String>> {
@@ -45,6 +63,11 @@ pub fn read(xml: &str) -> Result<Structure> {
     let mut by_vr: HashMap<u32, String> = HashMap::new();
     let mut outputs: Vec<(u32, Option<Vec<u32>>)> = Vec::new();
     let mut continuous_states = 0;
+    let mut variables: Vec<Listed> = Vec::new();
+    // declared type name → unit (FMI 2.0 SimpleType/Real, FMI 3.0 <T>Type)
+    let mut type_units: HashMap<String, String> = HashMap::new();
+    let mut simple_type: Option<String> = None;
+    let mut declared: Vec<Option<String>> = Vec::new();
     loop {
         let (e, empty) = match reader.read_event().map_err(|e| format!("reading modelDescription.xml: {e}"))? {
             Event::Start(e) => (e, false),
@@ -71,6 +94,17 @@ pub fn read(xml: &str) -> Result<Structure> {
             "Outputs" | "Derivatives" | "InitialUnknowns" if !empty => section = name.clone(),
             _ => {}
         }
+        if name == "SimpleType" || (fmi3 && name.ends_with("Type") && depth_in_variables.is_none()) {
+            let a = attrs(&e)?;
+            simple_type = a.get("name").cloned();
+            if let (true, Some(t), Some(u)) = (fmi3, &simple_type, a.get("unit")) {
+                type_units.insert(t.clone(), u.clone());
+            }
+        } else if let (Some(t), "Real", None) = (&simple_type, name.as_str(), depth_in_variables) {
+            if let Some(u) = attrs(&e)?.get("unit") {
+                type_units.insert(t.clone(), u.clone());
+            }
+        }
         // a variable is a direct child of ModelVariables
         if depth_in_variables.is_some_and(|d| d + 1 == depth) {
             let a = attrs(&e)?;
@@ -78,7 +112,34 @@ pub fn read(xml: &str) -> Result<Structure> {
             if let Some(vr) = a.get("valueReference") {
                 by_vr.insert(vr.trim().parse().map_err(|e| format!("valueReference: {e}"))?, vname.clone());
             }
-            by_index.push(vname);
+            by_index.push(vname.clone());
+            let get = |k: &str| a.get(k).cloned().unwrap_or_default();
+            let ty = if fmi3 { name.clone() } else { String::new() };
+            let variability = a.get("variability").cloned().unwrap_or_else(|| {
+                if !fmi3 || name.starts_with("Float") { "continuous" } else { "discrete" }.to_string()
+            });
+            variables.push(Listed {
+                name: vname,
+                value_reference: get("valueReference"),
+                causality: a.get("causality").cloned().unwrap_or_else(|| "local".into()),
+                variability,
+                ty,
+                unit: get("unit"),
+                start: get("start"),
+                description: get("description"),
+            });
+            declared.push(a.get("declaredType").cloned());
+        } else if !fmi3 && depth_in_variables.is_some_and(|d| d + 2 == depth) {
+            // FMI 2.0: the type element inside a ScalarVariable
+            if let Some(v) = variables.last_mut() {
+                let a = attrs(&e)?;
+                v.ty = name.clone();
+                v.unit = a.get("unit").cloned().unwrap_or_default();
+                v.start = a.get("start").cloned().unwrap_or_default();
+                if let Some(d) = declared.last_mut() {
+                    *d = a.get("declaredType").cloned();
+                }
+            }
         }
         let unknown = |a: &HashMap<String, String>, key: &str| -> Result<(u32, Option<Vec<u32>>)> {
             let id = a.get(key).ok_or_else(|| format!("ModelStructure element without {key}"))?;
@@ -110,5 +171,10 @@ pub fn read(xml: &str) -> Result<Structure> {
         let deps = deps.map(|list| list.into_iter().filter_map(name_of).collect());
         output_deps.insert(out, deps);
     }
-    Ok(Structure { output_deps, continuous_states })
+    for (v, d) in variables.iter_mut().zip(declared) {
+        if let (true, Some(unit)) = (v.unit.is_empty(), d.and_then(|d| type_units.get(&d))) {
+            v.unit = unit.clone();
+        }
+    }
+    Ok(Structure { output_deps, continuous_states, variables })
 }

@@ -39,6 +39,7 @@ pub struct Args {
     /// Run only the runs first .. first + count (a chunk, for a cluster)
     #[arg(long, default_value_t = 0)]
     first: usize,
+    /// How many runs from --first [default: all the rest]
     #[arg(long)]
     count: Option<usize>,
     /// Do not write the SVG plots

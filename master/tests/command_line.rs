@@ -1,0 +1,123 @@
+//! What a user types: `run --set/--stop-time`, `info`, and messages that
+//! say a fault once, where it was given, without Rust's debug formatting.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn master(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gannet-master")).args(args).output().unwrap()
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("gannet-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn paper_path() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../missions/paper.toml")
+}
+
+#[test]
+fn set_and_stop_time_take_the_place_of_the_files_values() {
+    let out = scratch("set");
+    let mission = paper_path();
+    let r = master(&[
+        "run", "--no-plots", "--out", out.to_str().unwrap(), "--set", "plant.m_x=60", "--set", "autopilot.Gamma_X=0",
+        "--stop-time", "20", mission.to_str().unwrap(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let last = csv.lines().last().unwrap();
+    assert!(last.starts_with("20.0,"), "the run ends at --stop-time: {last}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let m_x = &summary["estimates"][0];
+    assert_eq!(m_x["name"], "m_x_hat");
+    assert_eq!(m_x["true"], 60.0, "the plant's mass is the --set value");
+    assert_eq!(m_x["final"], m_x["initial"], "Gamma_X = 0: the estimate does not move");
+    assert_eq!(summary["end_time"], 20.0);
+}
+
+#[test]
+fn the_time_column_is_the_decimal_of_the_step() {
+    let out = scratch("time");
+    let mission = paper_path();
+    let r = master(&["run", "--no-plots", "--out", out.to_str().unwrap(), "--stop-time", "264.1", mission.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
+    let times: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    assert_eq!(times[26409], "264.09", "not 264.09000000000003");
+    assert!(times.iter().all(|t| t.len() <= 6), "every time has at most the step's two decimals");
+}
+
+#[test]
+fn a_refused_value_is_said_once_where_it_was_given() {
+    let out = scratch("refused");
+    let mission = paper_path();
+    let r = master(&["run", "--no-plots", "--out", out.to_str().unwrap(), "--set", "autopilot.waypoints=0,0,5; 0,8", mission.to_str().unwrap()]);
+    assert!(!r.status.success());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.starts_with("error: --set autopilot.waypoints=0,0,5; 0,8: "), "{err}");
+    assert_eq!(err.matches("2 coordinates, expected 3").count(), 1, "said once: {err}");
+    assert!(err.contains("way-point 1 (counted from 0, as waypoint_index), character 7 (counted from 1)"), "{err}");
+    assert!(!err.contains("String(") && !err.contains("[ERROR"), "{err}");
+
+    // from the file: its line and column
+    let text = common::paper().replace(
+        "waypoints = \"0,0,5; 0,0,10; 50,0,10; 80,30,10; 80,80,10; 30,80,10; 10,50,10; 10,-10,10; 10,10,15\"",
+        "waypoints = \"0,0,5; 0,8\"",
+    );
+    let line = common::line_of(&text, "waypoints = \"0,0,5; 0,8\"");
+    let (system, _dir) = common::system_file("refused-file", &text);
+    let r = master(&["run", "--no-plots", "--out", out.to_str().unwrap(), system.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains(&format!("system.toml:{line}:13: autopilot")), "{err}");
+    assert_eq!(err.matches("2 coordinates").count(), 1, "{err}");
+
+    let r = master(&["run", "--no-plots", "--set", "plant.mass=1", mission.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains("--set plant.mass=1: instance `plant` (GannetPlant) has no variable `mass`"), "{err}");
+    let r = master(&["run", "--no-plots", "--set", "plant.m_x=heavy", mission.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&r.stderr).contains("`plant.m_x` is Real; `heavy` is not one"));
+    let r = master(&["run", "--no-plots", "--set", "nonsense", mission.to_str().unwrap()]);
+    assert_eq!(r.status.code(), Some(2));
+}
+
+#[test]
+fn info_lists_every_variable_with_its_unit() {
+    use model_description::{Access, Interface};
+    for (file, standard) in [("GannetPlant.fmu", "FMI 2.0"), ("GannetPlant-fmi3.fmu", "FMI 3.0")] {
+        let fmu = common::dist().join(file);
+        let r = master(&["info", fmu.to_str().unwrap()]);
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        let text = String::from_utf8_lossy(&r.stdout);
+        assert!(text.contains(standard) && text.contains("Co-Simulation, Model Exchange"), "{text}");
+        for v in fmu_plant::fmu::GannetPlantFmu::VARIABLES {
+            let row = text.lines().find(|l| l.split_whitespace().next() == Some(v.name)).unwrap_or_else(|| panic!("no row for {}", v.name));
+            if let Access::Real { unit: Some(unit), .. } = v.access {
+                assert!(row.split_whitespace().any(|c| c == unit), "{}: unit {unit} missing in `{row}`", v.name);
+            }
+            assert!(row.contains(v.description), "{row}");
+        }
+    }
+    let r = master(&["info", "no/such.fmu"]);
+    assert!(String::from_utf8_lossy(&r.stderr).contains("no/such.fmu: no such FMU file"));
+}
+
+#[test]
+fn every_option_of_every_subcommand_has_help_text() {
+    for sub in ["run", "info", "simulate", "bench", "campaign"] {
+        let r = master(&[sub, "--help"]);
+        let text = String::from_utf8_lossy(&r.stdout);
+        let options = text.split("Options:").nth(1).expect("an Options section");
+        for line in options.lines().filter(|l| l.trim_start().starts_with('-')) {
+            // `  --flag <VALUE>  text`: two spaces part the option from its help
+            let help = line.trim().splitn(2, "  ").nth(1).unwrap_or("").trim();
+            assert!(!help.is_empty(), "`{sub}`: `{}` has no help text", line.trim());
+        }
+    }
+    let r = master(&["simulate", "--help"]);
+    assert!(String::from_utf8_lossy(&r.stdout).contains("Without it every input keeps its start"));
+}
