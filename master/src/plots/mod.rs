@@ -1,0 +1,279 @@
+//! The mission's figures, SVG and PNG, after the paper's: Fig. 5 (3-D path
+//! against the reference), Fig. 6 (x, y, z, ψ against time), Fig. 7
+//! (τ_X, τ_Z, τ_N), Fig. 8 (the six estimates against the true values), and
+//! the tracking error (|p − p_d| and the heading error, way-point arrivals
+//! marked), which the paper states in words. NED throughout: depth z is
+//! positive down. Variable names come from the model crates' tables.
+
+mod style;
+
+use crate::record::Trace;
+use anyhow::{anyhow, Result};
+use cosim::Outcome;
+use fmu_autopilot::fmu::{ESTIMATES, ESTIMATED_PLANT_PARAMETERS};
+use model_description::{Access, Interface};
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::{Path, PathBuf};
+pub use style::png;
+use style::{e, finish, font, legend, px, solid, thin, Entry, MARK, REFERENCE, VEHICLE};
+
+/// At most this many points per curve (the files stay small).
+const MAX_POINTS: usize = 4000;
+
+fn stride(t: &Trace) -> usize {
+    (t.rows.len() / MAX_POINTS).max(1)
+}
+
+fn col(t: &Trace, suffix: &str) -> Result<usize> {
+    t.column_ending(suffix).ok_or_else(|| anyhow!("no `*.{suffix}` column recorded"))
+}
+
+fn range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let pad = ((hi - lo) * 0.06).max(1e-3);
+    (lo - pad)..(hi + pad)
+}
+
+fn mid(r: &std::ops::Range<f64>) -> f64 {
+    (r.start + r.end) / 2.0
+}
+
+/// One panel of a time figure.
+struct Panel {
+    y_desc: String,
+    /// (column, colour, dashed), drawn in order: the vehicle first, the
+    /// reference dashed over it.
+    curves: Vec<(usize, RGBColor, bool)>,
+    /// Constant lines with their labels (the true values of Fig. 8).
+    levels: Vec<(f64, String)>,
+    /// Vertical marks with their labels (way-point arrivals).
+    marks: Vec<(f64, String)>,
+}
+
+impl Panel {
+    fn new(y_desc: impl Into<String>, curves: Vec<(usize, RGBColor, bool)>) -> Self {
+        Panel { y_desc: y_desc.into(), curves, levels: Vec::new(), marks: Vec::new() }
+    }
+}
+
+/// Panels stacked over a shared time axis, the legend above them.
+fn time_figure(path: &Path, title: &str, entries: &[Entry<'_>], t: &Trace, panels: &[Panel]) -> Result<()> {
+    let size = (900, 70 + 210 * panels.len() as u32);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (px(size.0), px(size.1))).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let root = root.margin(px(10), px(4), px(4), px(4)).titled(title, font(16)).map_err(e)?;
+        let (top, body) = root.split_vertically(px(28));
+        legend(&top, entries)?;
+        let k = stride(t);
+        let time = range(t.series(0)).start.max(0.0)..t.series(0).last().unwrap_or(1.0);
+        for (area, panel) in body.split_evenly((panels.len(), 1)).iter().zip(panels) {
+            let values = panel.curves.iter().flat_map(|(c, _, _)| t.series(*c)).chain(panel.levels.iter().map(|l| l.0));
+            let yr = range(values);
+            let mut chart = ChartBuilder::on(area)
+                .margin(px(6))
+                .margin_right(px(24))
+                .x_label_area_size(px(40))
+                .y_label_area_size(px(78))
+                .build_cartesian_2d(time.clone(), yr.clone())
+                .map_err(e)?;
+            chart
+                .configure_mesh()
+                .x_desc("time t (s)")
+                .y_desc(panel.y_desc.as_str())
+                .label_style(font(11))
+                .axis_desc_style(font(12))
+                .light_line_style(WHITE)
+                .bold_line_style(BLACK.mix(0.08))
+                .draw()
+                .map_err(e)?;
+            for &(tm, ref label) in &panel.marks {
+                let line = [(tm, yr.start), (tm, yr.end)];
+                chart.draw_series(DashedLineSeries::new(line, px(3), px(3), thin(MARK))).map_err(e)?;
+                let style = font(10).color(&MARK).pos(Pos::new(HPos::Center, VPos::Bottom));
+                chart.draw_series(std::iter::once(Text::new(label.clone(), (tm, yr.end), style))).map_err(e)?;
+            }
+            for &(c, colour, dashed) in &panel.curves {
+                let points = t.rows.iter().step_by(k).map(|r| (r[0], r[c]));
+                if dashed {
+                    chart.draw_series(DashedLineSeries::new(points, px(7), px(4), solid(colour))).map_err(e)?;
+                } else {
+                    chart.draw_series(LineSeries::new(points, solid(colour))).map_err(e)?;
+                }
+            }
+            for (v, label) in &panel.levels {
+                let line = [(time.start, *v), (time.end, *v)];
+                chart.draw_series(DashedLineSeries::new(line, px(7), px(4), solid(REFERENCE))).map_err(e)?;
+                let style = font(11).color(&REFERENCE).pos(Pos::new(HPos::Right, VPos::Bottom));
+                let at = (time.end - (time.end - time.start) * 0.01, *v + (yr.end - yr.start) * 0.02);
+                chart.draw_series(std::iter::once(Text::new(label.clone(), at, style))).map_err(e)?;
+            }
+        }
+        root.present().map_err(e)?;
+    }
+    finish(svg, path, size)
+}
+
+fn path_3d(path: &Path, t: &Trace) -> Result<()> {
+    let [x, y, z, xd, yd, zd] = [col(t, "x")?, col(t, "y")?, col(t, "z")?, col(t, "x_d")?, col(t, "y_d")?, col(t, "z_d")?];
+    let size = (900, 800);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (px(size.0), px(size.1))).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let root = root
+            .margin(px(10), px(4), px(4), px(4))
+            .titled("Fig. 5: the vehicle's path against the reference, in 3-D (NED)", font(16))
+            .map_err(e)?;
+        let (top, body) = root.split_vertically(px(28));
+        legend(&top, &[Entry { label: "vehicle", colour: VEHICLE, dashed: false }, Entry { label: "reference", colour: REFERENCE, dashed: true }])?;
+        // east across, north into the page, and up the height −z, whose
+        // ticks are labelled with the depth z (positive down)
+        let (er, nr) = (range(t.series(y).chain(t.series(yd))), range(t.series(x).chain(t.series(xd))));
+        let hr = range(t.series(z).chain(t.series(zd)).map(|v| -v));
+        let mut chart = ChartBuilder::on(&body).margin(px(24)).build_cartesian_3d(er.clone(), hr.clone(), nr.clone()).map_err(e)?;
+        chart.with_projection(|mut p| {
+            p.yaw = 0.6;
+            p.pitch = 0.3;
+            p.scale = 0.8;
+            p.into_matrix()
+        });
+        let depth_ticks = |v: &f64| format!("{:.0}", -v);
+        chart
+            .configure_axes()
+            .label_style(font(11))
+            .y_formatter(&depth_ticks)
+            .light_grid_style(BLACK.mix(0.05))
+            .bold_grid_style(BLACK.mix(0.12))
+            .max_light_lines(2)
+            .draw()
+            .map_err(e)?;
+        // each axis title beyond its tick labels: the east axis runs along
+        // the front at north = max, the north axis at east = max, the
+        // depth axis up the back corner
+        let out = |r: &std::ops::Range<f64>, k: f64| r.end + (r.end - r.start) * k;
+        let titles = [
+            ("east y (m)", (mid(&er), hr.start, out(&nr, 0.22))),
+            ("north x (m)", (out(&er, 0.2), hr.start, mid(&nr))),
+            ("depth z (m, down)", (er.start - (er.end - er.start) * 0.2, mid(&hr), nr.end)),
+        ];
+        let style = font(13).pos(Pos::new(HPos::Center, VPos::Center));
+        chart.draw_series(titles.iter().map(|(s, at)| Text::new(s.to_string(), *at, style.clone()))).map_err(e)?;
+        let k = stride(t);
+        chart.draw_series(LineSeries::new(t.rows.iter().step_by(k).map(|r| (r[y], -r[z], r[x])), solid(VEHICLE))).map_err(e)?;
+        let reference = t.rows.iter().step_by(k).map(|r| (r[yd], -r[zd], r[xd]));
+        chart.draw_series(DashedLineSeries::new(reference, px(7), px(4), solid(REFERENCE))).map_err(e)?;
+        root.present().map_err(e)?;
+    }
+    finish(svg, path, size)
+}
+
+/// `t` with columns added (derived series, constants).
+fn extended(t: &Trace, added: Vec<(String, Vec<f64>)>) -> Trace {
+    let mut out = Trace::new(t.columns.clone());
+    out.rows = t.rows.clone();
+    for (name, values) in added {
+        out.columns.push(name);
+        for (r, v) in out.rows.iter_mut().zip(values) {
+            r.push(v);
+        }
+    }
+    out
+}
+
+/// The unit of a plant parameter, from the plant's variable table.
+fn plant_unit(name: &str) -> &'static str {
+    fmu_plant::fmu::GannetPlantFmu::VARIABLES
+        .iter()
+        .find(|v| v.name == name)
+        .and_then(|v| match v.access {
+            Access::Real { unit, .. } => unit,
+            _ => None,
+        })
+        .unwrap_or("1")
+}
+
+/// Way-point arrivals: the times `waypoint_index` moves on, labelled with
+/// the index of the way-point reached (counted from 0, as it counts).
+fn arrivals(t: &Trace) -> Result<Vec<(f64, String)>> {
+    let c = col(t, "waypoint_index")?;
+    let done = col(t, "mission_complete")?;
+    let mut out = Vec::new();
+    for w in t.rows.windows(2) {
+        if w[1][c] > w[0][c] || (w[1][done] != 0.0 && w[0][done] == 0.0) {
+            out.push((w[1][0], format!("{}", w[0][c] as i64)));
+        }
+    }
+    Ok(out)
+}
+
+/// Write the five figures into `dir`, each as SVG and PNG; returns the
+/// SVG paths (each PNG sits beside its SVG).
+pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
+    let t = &o.trace;
+    let mut written = Vec::new();
+    let both = [Entry { label: "vehicle", colour: VEHICLE, dashed: false }, Entry { label: "reference", colour: REFERENCE, dashed: true }];
+
+    let p = dir.join("fig5_path_3d.svg");
+    path_3d(&p, t)?;
+    written.push(p);
+
+    let pair = |name: &str, reference: &str, desc: &str| -> Result<Panel> {
+        Ok(Panel::new(desc, vec![(col(t, name)?, VEHICLE, false), (col(t, reference)?, REFERENCE, true)]))
+    };
+    let panels = [
+        pair("x", "x_d", "north x (m)")?,
+        pair("y", "y_d", "east y (m)")?,
+        pair("z", "z_d", "depth z (m, down)")?,
+        pair("psi", "psi_d", "heading ψ (rad)")?,
+    ];
+    let p = dir.join("fig6_position_heading.svg");
+    time_figure(&p, "Fig. 6: position and heading against the reference", &both, t, &panels)?;
+    written.push(p);
+
+    let panels = [
+        Panel::new("surge force τ_X (N)", vec![(col(t, "tau_X")?, VEHICLE, false)]),
+        Panel::new("heave force τ_Z (N)", vec![(col(t, "tau_Z")?, VEHICLE, false)]),
+        Panel::new("yaw moment τ_N (N·m)", vec![(col(t, "tau_N")?, VEHICLE, false)]),
+    ];
+    let p = dir.join("fig7_commands.svg");
+    time_figure(&p, "Fig. 7: the autopilot's commands", &[Entry { label: "command", colour: VEHICLE, dashed: false }], t, &panels)?;
+    written.push(p);
+
+    let truth = |p: &str| o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(p)).map(|(_, v)| *v);
+    let mut panels = Vec::new();
+    for (est, param) in ESTIMATES.into_iter().zip(ESTIMATED_PLANT_PARAMETERS) {
+        let unit = plant_unit(param);
+        let mut panel = Panel::new(format!("{est} ({unit})"), vec![(col(t, est)?, VEHICLE, false)]);
+        if let Some(v) = truth(param) {
+            panel.levels.push((v, format!("true {param} = {v} {unit}")));
+        }
+        panels.push(panel);
+    }
+    let p = dir.join("fig8_estimates.svg");
+    let entries = [Entry { label: "estimate", colour: VEHICLE, dashed: false }, Entry { label: "true value (the plant's)", colour: REFERENCE, dashed: true }];
+    time_figure(&p, "Fig. 8: parameter estimates against the plant's true values", &entries, t, &panels)?;
+    written.push(p);
+
+    let [x, y, z, xd, yd, zd, psi, psid] =
+        [col(t, "x")?, col(t, "y")?, col(t, "z")?, col(t, "x_d")?, col(t, "y_d")?, col(t, "z_d")?, col(t, "psi")?, col(t, "psi_d")?];
+    let distance: Vec<f64> = t.rows.iter().map(|r| ((r[x] - r[xd]).powi(2) + (r[y] - r[yd]).powi(2) + (r[z] - r[zd]).powi(2)).sqrt()).collect();
+    let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    let heading: Vec<f64> = t.rows.iter().map(|r| wrap(r[psi] - r[psid])).collect();
+    let te = extended(t, vec![("error.position".into(), distance), ("error.heading".into(), heading)]);
+    let marks = arrivals(t)?;
+    let mut panels = [
+        Panel::new("|p − p_d| (m)", vec![(col(&te, "position")?, VEHICLE, false)]),
+        Panel::new("ψ − ψ_d (rad)", vec![(col(&te, "heading")?, VEHICLE, false)]),
+    ];
+    for panel in &mut panels {
+        panel.marks = marks.clone();
+    }
+    let p = dir.join("fig9_tracking_error.svg");
+    let entries = [Entry { label: "error", colour: VEHICLE, dashed: false }, Entry { label: "way-point reached (waypoint_index, from 0)", colour: MARK, dashed: false }];
+    time_figure(&p, "Fig. 9 (not in the paper): the tracking error, way-point arrivals marked", &entries, &te, &panels)?;
+    written.push(p);
+    Ok(written)
+}

@@ -1,0 +1,98 @@
+//! How every figure is drawn: drawn at four times its size and shown at one
+//! (plotters places points on whole pixels, so a line drawn at 1:1 shows
+//! steps and spikes; at 4:1 the rounding is a quarter pixel), one legend
+//! above the panels (never over the data), the reference dashed over the
+//! vehicle's solid line, and a PNG rendered from the SVG with the font the
+//! binary carries.
+
+use anyhow::{anyhow, Context, Result};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+
+/// Drawing scale: the SVG's coordinates are this many times its shown size.
+pub const S: u32 = 4;
+
+/// `n` shown pixels in drawing units.
+pub const fn px(n: u32) -> u32 {
+    n * S
+}
+
+pub const VEHICLE: RGBColor = RGBColor(0x1f, 0x5f, 0xbf);
+pub const REFERENCE: RGBColor = RGBColor(0xd6, 0x27, 0x28);
+pub const MARK: RGBColor = RGBColor(0x70, 0x70, 0x70);
+
+pub fn font(size: u32) -> TextStyle<'static> {
+    ("sans-serif", px(size)).into_font().into()
+}
+
+pub fn solid(c: RGBColor) -> ShapeStyle {
+    c.stroke_width(px(2) * 3 / 4)
+}
+
+pub fn thin(c: RGBColor) -> ShapeStyle {
+    c.stroke_width(px(1))
+}
+
+pub fn e<E: std::fmt::Debug>(err: E) -> anyhow::Error {
+    anyhow!("plotting: {err:?}")
+}
+
+/// An entry of a figure's legend.
+pub struct Entry<'a> {
+    pub label: &'a str,
+    pub colour: RGBColor,
+    pub dashed: bool,
+}
+
+/// The legend, in one row on `area` (a strip above the panels).
+pub fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, entries: &[Entry<'_>]) -> Result<()> {
+    let y = area.dim_in_pixel().1 as i32 / 2;
+    let mut x = px(60) as i32;
+    for entry in entries {
+        let w = px(36) as i32;
+        if entry.dashed {
+            for k in 0..3 {
+                let a = x + k * w / 3;
+                area.draw(&PathElement::new(vec![(a, y), (a + w / 5, y)], solid(entry.colour))).map_err(e)?;
+            }
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + w, y)], solid(entry.colour))).map_err(e)?;
+        }
+        let style = font(13).pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(entry.label.to_string(), (x + w + px(8) as i32, y), style)).map_err(e)?;
+        x += w + px(24) as i32 + px(8) as i32 * entry.label.chars().count() as i32;
+    }
+    Ok(())
+}
+
+/// Write the SVG (shown at 1/S of its drawing size) and its PNG beside it
+/// (at twice the shown size, for print).
+pub fn finish(svg: String, path: &Path, size: (u32, u32)) -> Result<()> {
+    let (w, h) = size;
+    let header = format!(r#"<svg width="{}" height="{}" viewBox="0 0 {} {}""#, w, h, px(w), px(h));
+    let drawn = format!(r#"<svg width="{}" height="{}" viewBox="0 0 {} {}""#, px(w), px(h), px(w), px(h));
+    let svg = svg.replacen(&drawn, &header, 1);
+    std::fs::write(path, &svg).with_context(|| format!("{}: cannot write", path.display()))?;
+    let png = png(&svg, 2.0)?;
+    let png_path = path.with_extension("png");
+    std::fs::write(&png_path, png).with_context(|| format!("{}: cannot write", png_path.display()))
+}
+
+/// The font every figure's text is set in, carried by the binary
+/// (DejaVu Sans, `master/assets/`), so the PNG is the same on any machine.
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// Render an SVG to PNG at `zoom` times its shown size.
+pub fn png(svg: &str, zoom: f32) -> Result<Vec<u8>> {
+    let mut opt = resvg::usvg::Options::default();
+    let db = opt.fontdb_mut();
+    db.load_font_data(FONT.to_vec());
+    db.set_sans_serif_family("DejaVu Sans");
+    let tree = resvg::usvg::Tree::from_str(svg, &opt).context("the figure is not valid SVG")?;
+    let size = tree.size().to_int_size().scale_by(zoom).ok_or_else(|| anyhow!("empty figure"))?;
+    let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| anyhow!("empty figure"))?;
+    resvg::render(&tree, resvg::tiny_skia::Transform::from_scale(zoom, zoom), &mut pixmap.as_mut());
+    pixmap.encode_png().map_err(|err| anyhow!("PNG: {err}"))
+}
