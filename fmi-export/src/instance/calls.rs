@@ -110,9 +110,12 @@ impl<M: FmuModel> Instance<M> {
         if rule.allowed.contains(&self.phase) {
             Ok(())
         } else {
+            let allowed: Vec<String> = rule.allowed.iter().map(|p| format!("{p:?}")).collect();
             Err(Fail::error(format!(
-                "not allowed in phase {:?} (allowed in {:?}); {} ignored",
-                self.phase, rule.allowed, rule.name
+                "not allowed in phase {:?} (allowed in {}); {} ignored",
+                self.phase,
+                allowed.join(", "),
+                rule.name
             )))
         }
     }

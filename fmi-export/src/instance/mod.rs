@@ -233,7 +233,7 @@ impl<M: FmuModel> Instance<M> {
                 Some(i) => idx.push(i),
                 None => {
                     let known: Vec<_> = LOG_CATEGORIES.iter().map(|(n, _)| *n).collect();
-                    return Err(Fail::error(format!("unknown log category `{c}` (known: {known:?})")));
+                    return Err(Fail::error(format!("unknown log category `{c}` (known: {})", known.join(", "))));
                 }
             }
         }
