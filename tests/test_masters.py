@@ -67,7 +67,7 @@ def test_ssp_archive_validates_against_the_ssp_1_0_schema(tmp_path, plant_fmu):
     assert r.returncode == 0, r.stderr
     text = ssd.read_text()
     assert text.count("<ssd:Connection ") == 15
-    assert 'name="autopilot.waypoints"' in text, "the mission's parameters are bound"
+    assert 'name="waypoints"' in text, "the mission's parameters are bound, named within their component"
 
 
 def test_fmpy_ssp_master_completes_the_mission(rust_trace):

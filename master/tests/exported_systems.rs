@@ -88,17 +88,18 @@ fn ssd() -> (Connections, Bindings) {
     let mut xml = String::new();
     zip.by_name("SystemStructure.ssd").unwrap().read_to_string(&mut xml).unwrap();
     let (mut connections, mut bindings) = (Connections::new(), Bindings::new());
-    let mut parameter = String::new();
+    let (mut component, mut parameter) = (String::new(), String::new());
     for (name, e) in elements(&xml) {
         match name.as_str() {
+            "ssd:Component" => component = attr(&e, "name").unwrap(),
             "ssd:Connection" => {
                 let a = |k| attr(&e, k).unwrap();
                 connections.insert((a("startElement"), a("startConnector"), a("endElement"), a("endConnector")));
             }
             "ssv:Parameter" => parameter = attr(&e, "name").unwrap(),
             "ssv:Real" | "ssv:Integer" | "ssv:Boolean" | "ssv:String" => {
-                let (inst, var) = parameter.split_once('.').unwrap();
-                bindings.insert((inst.to_string(), var.to_string(), attr(&e, "value").unwrap()));
+                // a component's bindings name its own variables
+                bindings.insert((component.clone(), parameter.clone(), attr(&e, "value").unwrap()));
             }
             _ => {}
         }

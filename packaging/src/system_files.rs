@@ -286,8 +286,11 @@ pub fn ssd(m: &Mission) -> Result<String, Error> {
         .map(|(i, name)| {
             let parameters: Vec<Parameter> = m
                 .parameters(i)
+                // names relative to the component the binding is attached
+                // to, as SSP 1.0 reads them (libcosim resolves `waypoints`
+                // in `autopilot`; fmpy applies only a set it is given)
                 .map(|(k, v)| Parameter {
-                    name: format!("{name}.{k}"),
+                    name: k.to_string(),
                     value: match v {
                         Value::Real(x) => ParameterValue::Real { value: *x },
                         Value::Integer(n) => ParameterValue::Integer { value: i64::from(*n) },
