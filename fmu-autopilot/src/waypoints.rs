@@ -46,7 +46,8 @@ pub fn parse(text: &str) -> Result<Vec<Vector3>, String> {
             coords.push(value);
         }
         if coords.len() != 3 {
-            return Err(format!("{} {} coordinates, expected 3 (x,y,z)", at(n, chars(start)), coords.len()));
+            let first = start + (item.len() - item.trim_start().len());
+            return Err(format!("{} {} coordinates, expected 3 (x,y,z)", at(n, chars(first)), coords.len()));
         }
         points.push(Vector3::new(coords[0], coords[1], coords[2]));
     }

@@ -20,7 +20,7 @@ fn the_paper_mission_parses() {
 #[test]
 fn malformed_strings_name_the_way_point_and_character() {
     assert_eq!(err("0,0,5; 0,x,10"), "way-point 1 (counted from 0, as waypoint_index), character 10 (counted from 1): `x` is not a number");
-    assert_eq!(err("0,0,5; 1,2"), "way-point 1 (counted from 0, as waypoint_index), character 7 (counted from 1): 2 coordinates, expected 3 (x,y,z)");
+    assert_eq!(err("0,0,5; 1,2"), "way-point 1 (counted from 0, as waypoint_index), character 8 (counted from 1): 2 coordinates, expected 3 (x,y,z)");
     assert_eq!(err("0,0,5;1,2,3,4"), "way-point 1 (counted from 0, as waypoint_index), character 7 (counted from 1): 4 coordinates, expected 3 (x,y,z)");
     assert_eq!(err("0,,5; 1,2,3"), "way-point 0 (counted from 0, as waypoint_index), character 3 (counted from 1): empty coordinate");
     assert_eq!(err("0,0,5; nan,0,0"), "way-point 1 (counted from 0, as waypoint_index), character 8 (counted from 1): `nan` is not finite");

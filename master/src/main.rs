@@ -24,7 +24,7 @@ enum Command {
         /// Output folder [default: results/<system file name>]
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Do not write the SVG plots
+        /// Do not write the figures (SVG and PNG)
         #[arg(long)]
         no_plots: bool,
         /// Set a parameter or input before the run, in place of the file's
@@ -33,7 +33,7 @@ enum Command {
         #[arg(long = "set", value_name = "INSTANCE.VAR=VALUE")]
         sets: Vec<String>,
         /// End the run at this time (s) instead of the file's stop_time
-        #[arg(long, value_name = "SECONDS")]
+        #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
         stop_time: Option<f64>,
     },
     /// List an FMU's variables: causality, variability, type, unit, start, description
@@ -79,7 +79,7 @@ fn main() -> ExitCode {
                 println!("wrote {}", files.csv.display());
                 println!("wrote {}", files.summary.display());
                 for p in files.plots {
-                    println!("wrote {}", p.display());
+                    println!("wrote {} and its .png", p.display());
                 }
             })
         }

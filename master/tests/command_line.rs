@@ -61,7 +61,7 @@ fn a_refused_value_is_said_once_where_it_was_given() {
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.starts_with("error: --set autopilot.waypoints=0,0,5; 0,8: "), "{err}");
     assert_eq!(err.matches("2 coordinates, expected 3").count(), 1, "said once: {err}");
-    assert!(err.contains("way-point 1 (counted from 0, as waypoint_index), character 7 (counted from 1)"), "{err}");
+    assert!(err.contains("way-point 1 (counted from 0, as waypoint_index), character 8 (counted from 1)"), "{err}");
     assert!(!err.contains("String(") && !err.contains("[ERROR"), "{err}");
 
     // from the file: its line and column

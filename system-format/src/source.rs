@@ -23,7 +23,7 @@ impl fmt::Display for Location {
 /// What went wrong reading or resolving a file.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
-    #[error("{}: cannot read: {source}", path.display())]
+    #[error("{}: cannot read", path.display())]
     Read { path: PathBuf, source: std::io::Error },
     /// A fault at a place in the file.
     #[error("{at}: {message}")]

@@ -272,7 +272,7 @@ pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
         panel.marks = marks.clone();
     }
     let p = dir.join("fig9_tracking_error.svg");
-    let entries = [Entry { label: "error", colour: VEHICLE, dashed: false }, Entry { label: "way-point reached (waypoint_index, from 0)", colour: MARK, dashed: false }];
+    let entries = [Entry { label: "error", colour: VEHICLE, dashed: false }, Entry { label: "way-point reached (waypoint_index, from 0)", colour: MARK, dashed: true }];
     time_figure(&p, "Fig. 9 (not in the paper): the tracking error, way-point arrivals marked", &entries, &te, &panels)?;
     written.push(p);
     Ok(written)
