@@ -1,8 +1,9 @@
 //! The fixed-step co-simulation loop. At each communication point t_k the
-//! values cross the connections in dependency order (so an FMU whose outputs
-//! depend directly on its inputs computes them from the values of t_k), the
-//! row is recorded, the stop
-//! condition is checked, then every FMU steps over [t_k, t_k + H].
+//! events due are applied (their inputs set), the values cross the
+//! connections in dependency order (so an FMU whose outputs depend directly
+//! on its inputs computes them from the values of t_k), the row is
+//! recorded, the stop condition is checked, then every FMU steps over
+//! [t_k, t_k + H].
 
 use crate::fmu::VarType;
 use crate::record::{Recorder, Trace};
@@ -103,6 +104,16 @@ pub fn initialize(sys: &mut System) -> Result<BTreeMap<String, f64>> {
     Ok(params)
 }
 
+/// Set the inputs of an event; a refusal names where the file gave it.
+fn apply(fmus: &mut [crate::fmu::Fmu], e: &crate::system::Event) -> Result<()> {
+    for ((port, value), origin) in e.sets.iter().zip(&e.origins) {
+        fmus[port.fmu]
+            .set_value(&port.var, value)
+            .map_err(|error| Error::Given { origin: format!("{origin} (event at t = {} s)", e.time), error: Box::new(error) })?;
+    }
+    Ok(())
+}
+
 /// Move values along the connections, in the planned order.
 fn transfer(sys: &mut System, batches: &[Batch], real: &mut [f64], int: &mut [i32]) -> Result<()> {
     for b in batches {
@@ -201,11 +212,16 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
         error,
         parameters: parameters.clone(),
     };
+    let mut next_event = 0;
     for k in 0..=n_max {
         let t = t0 + k as f64 * h;
         row[0] = communication_time(t0, h, k);
         let t_decimal = row[0];
         let step = (|| -> Result<bool> {
+            while let Some(e) = sys.events.get(next_event).filter(|e| system_format::is_due(e.time, t)) {
+                apply(&mut sys.fmus, e)?;
+                next_event += 1;
+            }
             transfer(sys, &batches, &mut real, &mut int)?;
             read_row(sys, &groups, &mut row, &mut real, &mut int)?;
             let stop = match (&sys.stop_when, stop_col) {

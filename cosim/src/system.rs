@@ -36,6 +36,17 @@ pub struct System {
     pub connections: Vec<Connection>,
     pub stop_when: Option<Port>,
     pub record: Vec<Port>,
+    /// The file's events, by time.
+    pub events: Vec<Event>,
+}
+
+/// Inputs set at a time of the run (`[[event]]` of the system file).
+#[derive(Debug, Clone)]
+pub struct Event {
+    pub time: f64,
+    pub sets: Vec<(Port, Value)>,
+    /// Where the file gave each value, for a message about it.
+    pub origins: Vec<String>,
 }
 
 impl System {
@@ -68,6 +79,15 @@ impl System {
         let origins = parameters.iter().zip(&r.origins).map(|((p, _), o)| ((p.fmu, p.var.ty, p.var.vr), o.clone())).collect();
         let connections = r.connections.iter().map(|&(from, to)| Connection { from: port(from), to: port(to) }).collect();
         let stop_when = r.stop_when.map(port);
+        let events = r
+            .events
+            .iter()
+            .map(|e| Event {
+                time: e.time,
+                sets: e.sets.iter().map(|(p, v)| (port(*p), v.clone())).collect(),
+                origins: e.origins.clone(),
+            })
+            .collect();
         let record = match &r.record {
             Some(list) => list.iter().map(|p| port(*p)).collect(),
             None => fmus
@@ -87,6 +107,7 @@ impl System {
             connections,
             stop_when,
             record,
+            events,
         })
     }
 

@@ -9,6 +9,7 @@
 use crate::config::AutopilotConfig;
 use crate::{Autopilot, Command, Measurement};
 use fmi_export::{Events, FmuModel};
+use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -130,6 +131,20 @@ impl Interface for MracAutopilotFmu {
         V::real_parameter("tau_max_X", 141, Some("N"), "Surge force limit", |m| m.autopilot.config.surge.tau_max, |m, v| m.autopilot.config.surge.tau_max = v),
         V::real_parameter("tau_max_Z", 142, Some("N"), "Heave force limit", |m| m.autopilot.config.heave.tau_max, |m, v| m.autopilot.config.heave.tau_max = v),
         V::real_parameter("tau_max_N", 143, Some("N.m"), "Yaw moment limit", |m| m.autopilot.config.yaw.tau_max, |m, v| m.autopilot.config.yaw.tau_max = v),
+    ];
+
+    /// OSP-IS groups: the measured η and ν in, each as the plant writes
+    /// them, so they connect group to group; the commands out. The
+    /// autopilot commands three of the six degrees of freedom, so its Force
+    /// (x, z) and Torque (z) are not the plant's three-axis halves: those
+    /// stay variable connections (libcosim pairs groups of equal size only).
+    const GROUPS: &'static [Group] = &[
+        Group::leaf(Force, "force", &[(COMMANDS[0], X), (COMMANDS[1], Z)]),
+        Group::leaf(Torque, "torque", &[(COMMANDS[2], Z)]),
+        Group::leaf(LinearVelocity, "linear_velocity", &[("u", X), ("v", Y), ("w", Z)]),
+        Group::leaf(AngularVelocity, "angular_velocity", &[("p", X), ("q", Y), ("r", Z)]),
+        Group::leaf(LinearDisplacement, "position", &[("x", X), ("y", Y), ("z", Z)]),
+        Group::leaf(AngularDisplacement, "attitude", &[("phi", X), ("theta", Y), ("psi", Z)]),
     ];
 }
 

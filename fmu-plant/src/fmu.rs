@@ -7,6 +7,7 @@
 
 use crate::{Plant, Vector3, Vector6};
 use fmi_export::{Events, FmuModel};
+use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{ContinuousState, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -118,6 +119,32 @@ impl Interface for GannetPlantFmu {
         ContinuousState::new("p", 209, 0.1),
         ContinuousState::new("q", 210, 0.1),
         ContinuousState::new("r", 211, 0.1),
+    ];
+
+    /// OSP-IS groups: τ and ν as the two mechanical ports of the body (the
+    /// force or moment in, the velocity that makes power with it out), η as
+    /// displacements, the current as an earth-fixed velocity input. Axes
+    /// are the body frame's for τ and ν, NED for η and the current.
+    const GROUPS: &'static [Group] = &[
+        Group::port(
+            LinearMechanicalPort,
+            "linear_port",
+            &[
+                Group::leaf(Force, "force", &[("tau_X", X), ("tau_Y", Y), ("tau_Z", Z)]),
+                Group::leaf(LinearVelocity, "linear_velocity", &[("u", X), ("v", Y), ("w", Z)]),
+            ],
+        ),
+        Group::port(
+            AngularMechanicalPort,
+            "angular_port",
+            &[
+                Group::leaf(Torque, "torque", &[("tau_K", X), ("tau_M", Y), ("tau_N", Z)]),
+                Group::leaf(AngularVelocity, "angular_velocity", &[("p", X), ("q", Y), ("r", Z)]),
+            ],
+        ),
+        Group::leaf(LinearDisplacement, "position", &[("x", X), ("y", Y), ("z", Z)]),
+        Group::leaf(AngularDisplacement, "attitude", &[("phi", X), ("theta", Y), ("psi", Z)]),
+        Group::leaf(LinearVelocity, "current", &[("current_N", X), ("current_E", Y), ("current_D", Z)]),
     ];
 }
 

@@ -1,17 +1,20 @@
 //! The system files packaging writes for other masters mean the run this
 //! engine makes: the connections and parameter bindings of
 //! `dist/PaperMission.ssp` (SSP 1.0) and `dist/OspSystemStructure.xml`
-//! (Open Simulation Platform) are those the engine resolves from
-//! `missions/paper.toml`, by-name connections included.
+//! (Open Simulation Platform, its group connections expanded through the
+//! `<modelName>_OspModelDescription.xml` files beside it, as libcosim does)
+//! are those the engine resolves from `missions/paper.toml`, by-name
+//! connections included.
 
 mod common;
 
 use cosim::fmu::Value;
 use master::system::System;
 use quick_xml::events::Event;
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::io::Read;
 
+/// (instance, variable, instance, variable), the output's end first.
 type Connections = BTreeSet<(String, String, String, String)>;
 type Bindings = BTreeSet<(String, String, String)>;
 
@@ -59,13 +62,51 @@ fn elements(xml: &str) -> Vec<(String, quick_xml::events::BytesStart<'static>)> 
     }
 }
 
+/// The variables of each group of an OspModelDescription file, in document
+/// order (a port's halves one after the other), and which are outputs.
+fn groups(model: &str) -> BTreeMap<String, Vec<String>> {
+    let xml = std::fs::read_to_string(common::dist().join(format!("{model}_OspModelDescription.xml"))).unwrap();
+    let mut open: Vec<Option<String>> = Vec::new();
+    let mut out: BTreeMap<String, Vec<String>> = BTreeMap::new();
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    loop {
+        match reader.read_event().unwrap() {
+            Event::Start(e) => open.push(attr(&e, "name")),
+            Event::End(_) => {
+                open.pop();
+            }
+            Event::Empty(e) if e.name().as_ref() == b"Variable" => {
+                for g in open.iter().flatten() {
+                    out.entry(g.clone()).or_default().push(attr(&e, "ref").unwrap());
+                }
+            }
+            Event::Eof => return out,
+            _ => {}
+        }
+    }
+}
+
 fn osp() -> (Connections, Bindings) {
     let xml = std::fs::read_to_string(common::dist().join("OspSystemStructure.xml")).unwrap();
     let (mut connections, mut bindings) = (Connections::new(), Bindings::new());
-    let (mut simulator, mut variable, mut ends) = (String::new(), String::new(), Vec::new());
+    let (mut simulator, mut variable, mut ends, mut group_ends) = (String::new(), String::new(), Vec::new(), Vec::new());
+    let mut model_of = BTreeMap::new();
+    let engine = System::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../missions/paper.toml")).unwrap();
+    let is_output = |instance: &str, var: &str| {
+        let f = engine.fmus.iter().find(|f| f.name == instance).unwrap();
+        f.outputs().any(|v| v.name == var)
+    };
+    let mut push = |a: &str, x: &str, b: &str, y: &str| {
+        let (a, x, b, y) = if is_output(a, x) { (a, x, b, y) } else { (b, y, a, x) };
+        assert!(connections.insert((a.into(), x.into(), b.into(), y.into())), "{a}.{x} -> {b}.{y} twice");
+    };
     for (name, e) in elements(&xml) {
         match name.as_str() {
-            "Simulator" => simulator = attr(&e, "name").unwrap(),
+            "Simulator" => {
+                simulator = attr(&e, "name").unwrap();
+                let source = attr(&e, "source").unwrap();
+                model_of.insert(simulator.clone(), source.trim_end_matches(".fmu").to_string());
+            }
             "InitialValue" => variable = attr(&e, "variable").unwrap(),
             "Real" | "Integer" | "Boolean" | "String" => {
                 bindings.insert((simulator.clone(), variable.clone(), attr(&e, "value").unwrap()));
@@ -74,7 +115,18 @@ fn osp() -> (Connections, Bindings) {
             "Variable" => {
                 ends.push((attr(&e, "simulator").unwrap(), attr(&e, "name").unwrap()));
                 if let [(a, x), (b, y)] = ends.as_slice() {
-                    connections.insert((a.clone(), x.clone(), b.clone(), y.clone()));
+                    push(a, x, b, y);
+                }
+            }
+            "VariableGroupConnection" => group_ends.clear(),
+            "VariableGroup" => {
+                group_ends.push((attr(&e, "simulator").unwrap(), attr(&e, "name").unwrap()));
+                if let [(a, ga), (b, gb)] = group_ends.as_slice() {
+                    let (va, vb) = (&groups(&model_of[a])[ga], &groups(&model_of[b])[gb]);
+                    assert_eq!(va.len(), vb.len(), "{a}.{ga} and {b}.{gb}");
+                    for (x, y) in va.iter().zip(vb) {
+                        push(a, x, b, y);
+                    }
                 }
             }
             _ => {}
@@ -113,6 +165,22 @@ fn the_osp_system_structure_connects_and_binds_what_the_engine_does() {
     assert_eq!(connections.len(), 15, "{connections:?}");
     assert!(!bindings.is_empty());
     assert_eq!(osp(), (connections, bindings));
+}
+
+#[test]
+fn the_osp_system_structure_connects_the_measurements_group_to_group() {
+    let xml = std::fs::read_to_string(common::dist().join("OspSystemStructure.xml")).unwrap();
+    let groups: BTreeSet<(String, String)> = elements(&xml)
+        .into_iter()
+        .filter(|(n, _)| n == "VariableGroup")
+        .map(|(_, e)| (attr(&e, "simulator").unwrap(), attr(&e, "name").unwrap()))
+        .collect();
+    let want: BTreeSet<(String, String)> = ["autopilot", "plant"]
+        .iter()
+        .flat_map(|s| ["position", "attitude", "linear_velocity", "angular_velocity"].map(|g| (s.to_string(), g.to_string())))
+        .collect();
+    assert_eq!(groups, want, "η and ν by group; the three commands stay variable connections");
+    assert_eq!(elements(&xml).iter().filter(|(n, _)| n == "VariableConnection").count(), 3);
 }
 
 #[test]

@@ -16,6 +16,7 @@
 
 pub mod fmi2;
 pub mod fmi3;
+pub mod osp;
 mod guid;
 mod shared;
 mod state;
@@ -85,6 +86,9 @@ pub trait Interface: Default + Sized + 'static {
     /// Continuous-time states, for Model Exchange; none by default (the
     /// model is then Co-Simulation only).
     const STATES: &'static [ContinuousState] = &[];
+    /// Typed variable groups of the OSP Interface Specification, written
+    /// as `<modelName>_OspModelDescription.xml`; none by default.
+    const GROUPS: &'static [osp::Group] = &[];
 }
 
 /// The value reference of the independent variable `time` in FMI 3.0; no

@@ -57,6 +57,17 @@ pub fn page<M: Interface>(binaries: &str) -> String {
         "<tr><td><code>time</code></td><td>{}</td><td>Float64</td><td>independent</td><td>s</td><td></td><td>Simulation time (FMI 3.0 archive only)</td></tr>\n",
         model_description::TIME_VALUE_REFERENCE
     ));
+    let mut groups = String::new();
+    for top in M::GROUPS {
+        for g in top.with_nested() {
+            groups.push_str(&format!(
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td></tr>\n",
+                escape(g.name),
+                g.kind.element(),
+                g.leaf_variables().iter().map(|v| format!("<code>{}</code>", escape(v))).collect::<Vec<_>>().join(" "),
+            ));
+        }
+    }
     let interfaces = if M::STATES.is_empty() {
         "Co-Simulation".to_string()
     } else {
@@ -78,6 +89,12 @@ code,pre{{background:#f4f4f4}}</style></head><body>
 <p>GUID (FMI 3.0: instantiation token) <code>{guid}</code>. {interfaces}, in FMI 2.0
 (<code>{name}.fmu</code>) and FMI 3.0 (<code>{name}-fmi3.fmu</code>), one binary for both;
 FMU state get/set and serialization supported.</p>
+<h2>Open Simulation Platform variable groups</h2>
+<p>The OSP-IS 1.0.1 groups of <code>{name}_OspModelDescription.xml</code>, which packaging writes
+beside the FMU for libcosim's <code>VariableGroupConnection</code>; a port's variables are its
+halves' in order.</p>
+<table><tr><th>group</th><th>OSP-IS type</th><th>variables</th></tr>
+{groups}</table>
 <h2>Binaries</h2>
 <p>Read from each binary's own headers when it was packed.</p>
 {binaries}
@@ -91,5 +108,6 @@ FMU state get/set and serialization supported.</p>
         guid = model_description::guid::<M>(),
         interfaces = interfaces,
         binaries = binaries,
+        groups = groups,
     )
 }

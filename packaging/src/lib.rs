@@ -6,7 +6,7 @@ pub mod build;
 mod docs;
 mod error;
 pub mod merge;
-pub mod system_files;
+pub mod systems;
 
 pub use error::Error;
 use error::io;
@@ -15,7 +15,7 @@ pub use build::Build;
 
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
-use model_description::{fmi2, fmi3, Interface};
+use model_description::{fmi2, fmi3, osp, Interface};
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -28,7 +28,11 @@ pub struct FmuTarget {
     /// The page, given the HTML list of the archive's binaries.
     pub documentation: fn(&str) -> String,
     pub model_identifier: &'static str,
-    pub ports: fn() -> Vec<system_files::Port>,
+    pub ports: fn() -> Vec<systems::Port>,
+    /// OSP-IS groups, and the `<modelName>_OspModelDescription.xml` of them.
+    pub groups: &'static [model_description::osp::Group],
+    pub osp_file_name: fn() -> String,
+    pub osp_model_description: fn() -> Result<String, Error>,
 }
 
 fn target<M: Interface>(package: &'static str) -> FmuTarget {
@@ -44,7 +48,12 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
         },
         documentation: docs::page::<M>,
         model_identifier: M::INFO.model_identifier,
-        ports: system_files::ports::<M>,
+        ports: systems::ports::<M>,
+        groups: M::GROUPS,
+        osp_file_name: osp::file_name::<M>,
+        osp_model_description: || {
+            osp::model_description_xml::<M>().map_err(|reason| Error::Xml { what: osp::file_name::<M>(), reason })
+        },
     }
 }
 
@@ -149,7 +158,9 @@ pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Wri
         }
     }
     written.push(copy_master(lib_dir, out, options.build)?);
-    written.extend(mission_files(&targets, &workspace_root().join("missions/paper.toml"), out)?);
+    let missions = workspace_root().join("missions");
+    written.extend(mission_files(&targets, &missions.join("paper.toml"), out)?);
+    written.extend(scenario_files(&targets, &[(&missions.join("current-step.toml"), "current_step")], out)?);
     written.extend(dist_system_files(&workspace_root().join("missions"), out)?);
     Ok(written)
 }
@@ -217,24 +228,51 @@ pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, Er
 }
 
 /// The paper mission for other masters: `PaperMission.ssp` (SSP 1.0, the
-/// FMUs inside) and `OspSystemStructure.xml` (beside the FMUs in `out`).
+/// FMUs inside), `OspSystemStructure.xml` and each FMU's
+/// `<modelName>_OspModelDescription.xml` (beside the FMUs in `out`).
 pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result<Vec<Written>, Error> {
-    let mission = system_files::read_mission(system, |file| {
-        targets.iter().find(|t| format!("{}.fmu", t.model_identifier) == file).map(|t| (t.ports)())
-    })?;
-    let ssd = system_files::ssd(&mission)?;
+    let mission = read_mission(targets, system)?;
+    let ssd = systems::ssp::ssd(&mission)?;
     let mut files = vec![("SystemStructure.ssd".to_string(), ssd.into_bytes())];
     for file in &mission.files {
         let fmu = out.join(file);
         let data = fs::read(&fmu).map_err(io(&fmu, "cannot read"))?;
         files.push((format!("resources/{file}"), data));
     }
-    let ssp = write_zip(&out.join("PaperMission.ssp"), &files)?;
-    let osp_path = out.join("OspSystemStructure.xml");
-    let osp = system_files::osp(&mission)?;
-    fs::write(&osp_path, &osp).map_err(io(&osp_path, "cannot write"))?;
-    let osp = Written { path: osp_path, bytes: osp.len() as u64, entries: Vec::new() };
-    Ok(vec![ssp, osp])
+    let mut written = vec![write_zip(&out.join("PaperMission.ssp"), &files)?];
+    written.push(write_text(&out.join("OspSystemStructure.xml"), &systems::osp::system_structure(&mission)?)?);
+    for t in targets {
+        written.push(write_text(&out.join((t.osp_file_name)()), &(t.osp_model_description)()?)?);
+    }
+    Ok(written)
+}
+
+/// `out/scenarios/<name>.json`, the OSP scenario of the events of each
+/// system file `missions` lists: libcosim's scenario manager plays them on
+/// the system of `OspSystemStructure.xml`.
+pub fn scenario_files(targets: &[FmuTarget], missions: &[(&Path, &str)], out: &Path) -> Result<Vec<Written>, Error> {
+    let dir = out.join("scenarios");
+    fs::create_dir_all(&dir).map_err(io(&dir, "cannot create"))?;
+    let mut written = Vec::new();
+    for (system, name) in missions {
+        let mission = read_mission(targets, system)?;
+        written.push(write_text(&dir.join(format!("{name}.json")), &systems::scenario::json(&mission)?)?);
+    }
+    Ok(written)
+}
+
+fn read_mission(targets: &[FmuTarget], system: &Path) -> Result<systems::Mission, Error> {
+    systems::read_mission(system, |file| {
+        targets
+            .iter()
+            .find(|t| format!("{}.fmu", t.model_identifier) == file)
+            .map(|t| systems::FmuInterface { ports: (t.ports)(), groups: t.groups })
+    })
+}
+
+fn write_text(path: &Path, text: &str) -> Result<Written, Error> {
+    fs::write(path, text).map_err(io(path, "cannot write"))?;
+    Ok(Written { path: path.to_path_buf(), bytes: text.len() as u64, entries: Vec::new() })
 }
 
 /// Which FMI standard an archive follows.

@@ -18,6 +18,18 @@ pub struct SystemFile {
     pub connections: Vec<Connection>,
     #[serde(default)]
     pub output: Output,
+    /// Changes at given times of the run, in the file's order.
+    #[serde(default, rename = "event")]
+    pub events: Vec<Event>,
+}
+
+/// `[[event]]`: at `time`, the inputs of `set` take their values and keep
+/// them (`set = { "plant.current_N" = 0.1 }`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Event {
+    pub time: Spanned<f64>,
+    pub set: BTreeMap<Spanned<String>, Spanned<toml::Value>>,
 }
 
 #[derive(Debug, Deserialize)]

@@ -1,7 +1,8 @@
 //! The system file: a TOML file naming FMU instances and their files,
 //! parameter values, connections (explicit, and optionally every output to
 //! the input of the same name), the experiment (start, stop, step, an
-//! optional stop condition) and what to record.
+//! optional stop condition), what to record, and events (inputs that
+//! change at given times).
 //!
 //! * [`file`]: the file as serde reads it, every value with its span;
 //! * [`resolve`]: names checked against each instance's variables, the one
@@ -19,5 +20,5 @@ pub mod resolve;
 pub mod source;
 
 pub use file::{InstanceSpec, SystemFile};
-pub use resolve::{resolve, resolve_with, Causality, Interface, Model, Overrides, Port, Resolved, Solver, Value, Var, VarType};
+pub use resolve::{is_due, resolve, resolve_with, Causality, Event, Interface, Model, Overrides, Port, Resolved, Solver, Value, Var, VarType};
 pub use source::{Error, Location, Source};

@@ -115,6 +115,26 @@ pub struct Resolved {
     pub stop_when: Option<Port>,
     /// The recorded variables, if the file lists them.
     pub record: Option<Vec<Port>>,
+    /// The file's events, by time (the file's order at equal times).
+    pub events: Vec<Event>,
+}
+
+/// A change during the run: at the first communication point t_k with
+/// t_k ≥ `time` − 1 ns (libcosim counts time in nanoseconds), before the
+/// values cross the connections, each input of `sets` takes its value; it
+/// keeps it, since no connection feeds it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Event {
+    pub time: f64,
+    pub sets: Vec<(Port, Value)>,
+    /// Where each of `sets` was given: `file:line:column`.
+    pub origins: Vec<String>,
+}
+
+/// Whether an event at `time` falls due at communication point `t`: the
+/// one rule of every master that runs the file's events.
+pub fn is_due(time: f64, t: f64) -> bool {
+    t >= time - 1e-9
 }
 
 fn value_for(ty: VarType, v: &toml::Value) -> Option<Value> {
@@ -283,6 +303,36 @@ fn resolve_file<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]
         Some(list) => Some(list.iter().map(find).collect::<Result<Vec<_>, _>>()?),
         None => None,
     };
+    let mut events = Vec::new();
+    for e in &file.events {
+        let time = *e.time.get_ref();
+        if !(time >= start_time && time < stop_time) {
+            return src.err(e.time.span(), format!("event time {time} s is outside the run [{start_time}, {stop_time}) s"));
+        }
+        if e.set.is_empty() {
+            return src.err(e.time.span(), "the event sets nothing: give `set = { \"instance.input\" = value }`");
+        }
+        let (mut sets, mut origins) = (Vec::new(), Vec::new());
+        for (key, value) in &e.set {
+            let p = find(key)?;
+            let name = key.get_ref();
+            if var(p).causality() != Causality::Input {
+                return src.err(key.span(), format!("`{name}` is not an input: an event sets inputs"));
+            }
+            if let Some((from, _)) = connections.iter().find(|(_, to)| *to == p) {
+                let source = format!("{}.{}", names[from.instance], var(*from).name());
+                return src.err(key.span(), format!("`{name}` is connected to `{source}`: an event sets only unconnected inputs"));
+            }
+            let ty = var(p).ty();
+            let Some(typed) = value_for(ty, value.get_ref()) else {
+                return src.err(value.span(), format!("`{name}` is {ty:?}; {} does not fit", value.get_ref()));
+            };
+            sets.push((p, typed));
+            origins.push(src.at(value.span()).to_string());
+        }
+        events.push(Event { time, sets, origins });
+    }
+    events.sort_by(|a, b| a.time.total_cmp(&b.time));
     Ok(Resolved {
         path: src.path.to_path_buf(),
         instances: names,
@@ -294,6 +344,7 @@ fn resolve_file<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]
         connections,
         stop_when,
         record,
+        events,
     })
 }
 

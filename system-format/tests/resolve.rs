@@ -96,3 +96,39 @@ fn fmu_paths_are_rewritten_and_nothing_else() {
     let out = file.with_fmu_paths(text, |p| Path::new(p).file_name().map(|f| f.to_string_lossy().into_owned()));
     assert_eq!(out, text.replace("../dist/a.fmu", "a.fmu"));
 }
+
+#[test]
+fn events_are_typed_sorted_and_set_only_open_inputs() {
+    // a (model 0) has input u and parameter mass; c (model 2) has inputs x, u
+    let text = format!(
+        "{HEAD}[instances.a]\nfmu = \"a.fmu\"\n[instances.c]\nfmu = \"c.fmu\"\n\
+         [[event]]\ntime = 5.0\nset = {{ \"c.x\" = 2 }}\n[[event]]\ntime = 1.5\nset = {{ \"a.u\" = 0.5, \"c.u\" = -1.0 }}\n"
+    );
+    let r = read(&text, &[0, 2]).unwrap();
+    let times: Vec<f64> = r.events.iter().map(|e| e.time).collect();
+    assert_eq!(times, [1.5, 5.0], "sorted by time");
+    assert_eq!(r.events[0].sets, vec![(Port { instance: 0, var: 0 }, Value::Real(0.5)), (Port { instance: 1, var: 1 }, Value::Real(-1.0))]);
+    assert_eq!(r.events[1].sets[0].1, Value::Real(2.0), "an integer literal for a Real is a Real");
+    assert_eq!(r.events[1].origins, ["system.toml:10:17"]);
+    assert!(system_format::is_due(1.5, 1.5 - 1e-12) && !system_format::is_due(1.5, 1.49));
+}
+
+#[test]
+fn event_refusals_name_line_and_column() {
+    let head = format!("{HEAD}connect_by_name = true\n[instances.a]\nfmu = \"a.fmu\"\n[instances.b]\nfmu = \"b.fmu\"\n");
+    // lines: 9 [[event]], 10 time, 11 set
+    let cases = [
+        ("time = 10.0\nset = { \"a.mass\" = 1.0 }", "system.toml:10:8: event time 10 s is outside the run [0, 10) s"),
+        ("time = -1.0\nset = { \"a.mass\" = 1.0 }", "system.toml:10:8: event time -1 s is outside the run"),
+        ("time = 1.0\nset = { \"a.speed\" = 1.0 }", "system.toml:11:9: instance `a` (M) has no variable `speed`"),
+        ("time = 1.0\nset = { \"a.mass\" = 1.0 }", "system.toml:11:9: `a.mass` is not an input: an event sets inputs"),
+        ("time = 1.0\nset = { \"a.u\" = 1.0 }", "system.toml:11:9: `a.u` is connected to `b.u`: an event sets only unconnected inputs"),
+        ("time = 1.0\nset = {}", "system.toml:10:8: the event sets nothing"),
+        ("time = 1.0\nset = { \"a.u\" = 1.0 }\nwhen = 2", "system.toml:12:1: unknown field `when`"),
+    ];
+    for (event, want) in cases {
+        let text = format!("{head}[[event]]\n{event}\n");
+        let e = read(&text, &[0, 1]).unwrap_err();
+        assert!(e.starts_with(want), "expected `{want}`, got `{e}`");
+    }
+}
