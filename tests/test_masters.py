@@ -95,7 +95,7 @@ def test_fmpy_ssp_master_completes_the_mission(rust_trace):
         (depth_error.max(), rust_error.max())
 
 
-# ---- Open Simulation Platform (the file only: libcosim is not installable here) --
+# ---- Open Simulation Platform (the file; libcosim runs it in test_libcosim.py) ---
 
 def test_osp_system_structure_lists_the_mission():
     import xml.etree.ElementTree as ET
@@ -103,7 +103,10 @@ def test_osp_system_structure_lists_the_mission():
     root = ET.parse(ROOT / "dist" / "OspSystemStructure.xml").getroot()
     sims = {s.get("name"): s.get("source") for s in root.findall("o:Simulators/o:Simulator", ns)}
     assert sims == {"plant": "GannetPlant.fmu", "autopilot": "MracAutopilot.fmu"}
-    assert len(root.findall("o:Connections/o:VariableConnection", ns)) == 15
+    # the three commands variable by variable; eta and nu as four groups of
+    # three (12 variables), resolved through the OspModelDescription files
+    assert len(root.findall("o:Connections/o:VariableConnection", ns)) == 3
+    assert len(root.findall("o:Connections/o:VariableGroupConnection", ns)) == 4
     assert root.find("o:BaseStepSize", ns).text == "0.01"
 
 
