@@ -8,4 +8,6 @@ cd "$(dirname "$0")/.."
 bash scripts/setup.sh test
 cargo run --release --locked -q -p packaging >/dev/null
 cargo test --workspace --locked
+# every importer on dist/cross-check (tests/test_cross_check.py checks the tree)
+.venv/bin/python scripts/cross_check.py --results >/dev/null
 .venv/bin/pytest -q tests "$@"

@@ -1,8 +1,11 @@
 //! `simulate`: one FMU alone, inputs from a CSV, outputs to a CSV, like
 //! `fmpy simulate`. Input rows hold from their time on; at a repeated time
-//! the later row applies (fmpy's convention at a discontinuity).
+//! the later row applies (fmpy's convention at a discontinuity). Outputs
+//! are sampled as fmpy samples them: the row of t_k after the step to t_k,
+//! before the inputs of t_k are set. A Model Exchange FMU is integrated by
+//! the master's solver, as in a system file.
 
-use crate::fmu::{Causality, Fmu, Value, VarType};
+use crate::fmu::{Causality, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarType};
 use anyhow::{anyhow, bail, Context, Result};
 use std::io::Write;
 use std::path::PathBuf;
@@ -28,6 +31,16 @@ pub struct Args {
     /// Output CSV [default: standard output]
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Which interface of the FMU to use: co-simulation or model-exchange
+    #[arg(long, default_value = "co-simulation", value_parser = ["co-simulation", "model-exchange"])]
+    interface: String,
+    /// Model Exchange only: the master's solver, rk4 (one step per
+    /// communication step) or dopri5 (adaptive)
+    #[arg(long, default_value = "rk4", value_parser = ["rk4", "dopri5"])]
+    solver: String,
+    /// dopri5's relative and absolute tolerance
+    #[arg(long)]
+    tolerance: Option<f64>,
 }
 
 struct InputTable {
@@ -68,7 +81,14 @@ fn read_inputs(path: &PathBuf, fmu: &Fmu) -> Result<InputTable> {
 }
 
 pub fn main(args: Args) -> Result<()> {
-    let mut fmu = Fmu::load(&args.fmu, "instance")?;
+    let interface = if args.interface == "model-exchange" { Interface::ModelExchange } else { Interface::CoSimulation };
+    let solver = if args.solver == "dopri5" { Solver::Dopri5 } else { Solver::Rk4 };
+    let tolerance = match args.tolerance {
+        Some(t) if !(t > 0.0 && t < 1.0) => bail!("--tolerance {t} must be in (0, 1)"),
+        Some(t) => Tolerance { rtol: t, atol: t },
+        None => Tolerance::default(),
+    };
+    let mut fmu = Fmu::load_with(&args.fmu, "instance", LoadOptions { interface, solver, tolerance })?;
     for kv in &args.set {
         let (k, v) = kv.split_once('=').ok_or_else(|| anyhow!("--set `{kv}` is not NAME=VALUE"))?;
         let var = fmu.var(k).ok_or_else(|| anyhow!("--set: the FMU has no variable `{k}`"))?.clone();
@@ -92,19 +112,30 @@ pub fn main(args: Args) -> Result<()> {
     writeln!(out, "time,{}", outputs.iter().map(|v| v.name.as_str()).collect::<Vec<_>>().join(","))?;
     let n = (args.stop_time / args.step).round() as usize;
     let mut values = vec![0.0; vrs.len()];
-    for k in 0..=n {
-        let t = k as f64 * args.step;
+    let in_vrs: Vec<u32> = inputs.as_ref().map(|t| t.columns.iter().map(|c| c.0).collect()).unwrap_or_default();
+    let apply = |fmu: &mut Fmu, t: f64| -> Result<()> {
         if let Some(table) = &inputs {
             let eps = 1e-9 * t.abs().max(1.0);
             if let Some(i) = table.times.iter().rposition(|&ti| ti <= t + eps) {
-                let in_vrs: Vec<u32> = table.columns.iter().map(|c| c.0).collect();
                 fmu.set_real(&in_vrs, &table.rows[i])?;
             }
         }
+        Ok(())
+    };
+    // As fmpy and fmi-sim sample: the row of t_k is read after the step
+    // that ends at t_k and before the inputs of t_k are set (at t = 0: after
+    // they are), so an output that depends directly on an input shows the
+    // input of the step just taken.
+    apply(&mut fmu, 0.0)?;
+    for k in 0..=n {
+        let t = k as f64 * args.step;
         fmu.get_real(&vrs, &mut values)?;
         let t_decimal = cosim::communication_time(0.0, args.step, k);
         writeln!(out, "{t_decimal:?},{}", values.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","))?;
         if k < n {
+            if k > 0 {
+                apply(&mut fmu, t)?;
+            }
             fmu.do_step(t, args.step)?;
         }
     }

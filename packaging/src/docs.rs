@@ -95,6 +95,11 @@ beside the FMU for libcosim's <code>VariableGroupConnection</code>; a port's var
 halves' in order.</p>
 <table><tr><th>group</th><th>OSP-IS type</th><th>variables</th></tr>
 {groups}</table>
+<h2>Reference results</h2>
+<p><code>extra/org.fmi-standard.fmi-ls-ref/fmi-ls-manifest.xml</code> (FMI-LS-REF, draft 1.0.0-rc.1) names
+an experiment: its inputs (<code>{name}_in.csv</code>, a row holds from its time on) and the results of
+gannet-master (<code>{name}_ref.csv</code>, sampled after each step, before the next inputs), at every
+communication point.</p>
 <h2>Binaries</h2>
 <p>Read from each binary's own headers when it was packed.</p>
 {binaries}

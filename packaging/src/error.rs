@@ -28,6 +28,9 @@ pub enum Error {
     /// A scenario was asked of a system file without `[[event]]`.
     #[error("{}: has no [[event]] to write as a scenario", path.display())]
     NoEvents { path: PathBuf },
+    /// A reference run of the master, for the archives' reference results.
+    #[error("reference results: {what}: {reason}")]
+    Reference { what: String, reason: String },
     #[error("{}: zip: {reason}", path.display())]
     Zip { path: PathBuf, reason: String },
 }

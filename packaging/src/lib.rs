@@ -6,6 +6,7 @@ pub mod build;
 mod docs;
 mod error;
 pub mod merge;
+pub mod references;
 pub mod systems;
 
 pub use error::Error;
@@ -29,6 +30,8 @@ pub struct FmuTarget {
     pub documentation: fn(&str) -> String,
     pub model_identifier: &'static str,
     pub ports: fn() -> Vec<systems::Port>,
+    /// Whether the FMU has a Model Exchange interface (continuous states).
+    pub model_exchange: bool,
     /// OSP-IS groups, and the `<modelName>_OspModelDescription.xml` of them.
     pub groups: &'static [model_description::osp::Group],
     pub osp_file_name: fn() -> String,
@@ -49,6 +52,7 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
         documentation: docs::page::<M>,
         model_identifier: M::INFO.model_identifier,
         ports: systems::ports::<M>,
+        model_exchange: !M::STATES.is_empty(),
         groups: M::GROUPS,
         osp_file_name: osp::file_name::<M>,
         osp_model_description: || {
@@ -143,7 +147,7 @@ pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Wri
 ?,
         None => Vec::new(),
     };
-    let mut written = Vec::new();
+    let mut archives = Vec::new();
     for (t, (_, bytes, info)) in targets.iter().zip(&local) {
         for standard in [Standard::Fmi2, Standard::Fmi3] {
             let mut bins = vec![Binary {
@@ -154,14 +158,22 @@ pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Wri
             for f in foreign.iter().filter(|f| f.model == t.model_identifier && f.platform.standard == standard) {
                 bins.push(Binary { platform: f.platform, bytes: &f.bytes, summary: format!("{}; merged", f.info.summary()) });
             }
-            written.push(pack(t, &bins, out, standard)?);
+            pack(t, &bins, out, standard, &[])?;
+            archives.push((t, bins, standard));
         }
     }
-    written.push(copy_master(lib_dir, out, options.build)?);
+    let mut written = vec![copy_master(lib_dir, out, options.build)?];
     let missions = workspace_root().join("missions");
+    written.extend(dist_system_files(&missions, out)?);
+    // each archive again, with the reference results of its first version
+    let refs = references::compute(&targets, out)?;
+    for (t, bins, standard) in &archives {
+        let files = refs.iter().find(|r| r.model == t.model_identifier && r.standard == *standard).expect("one per archive");
+        written.push(pack(t, bins, out, *standard, &files.archive_entries())?);
+    }
+    written.extend(references::cross_check_tree(&targets, &refs, out)?);
     written.extend(mission_files(&targets, &missions.join("paper.toml"), out)?);
     written.extend(scenario_files(&targets, &[(&missions.join("current-step.toml"), "current_step")], out)?);
-    written.extend(dist_system_files(&workspace_root().join("missions"), out)?);
     Ok(written)
 }
 
@@ -311,7 +323,7 @@ impl Standard {
 /// Write `<out>/<modelIdentifier>.fmu` (or `-fmi3.fmu`) from its
 /// binaries. The same Linux library serves both standards: it exports the
 /// FMI 2.0 and the FMI 3.0 functions, whose names do not overlap.
-fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard) -> Result<Written, Error> {
+fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard, extra: &[(String, Vec<u8>)]) -> Result<Written, Error> {
     let xml = match standard {
         Standard::Fmi2 => (t.model_description)()?,
         Standard::Fmi3 => (t.model_description_fmi3)()?,
@@ -325,6 +337,7 @@ fn pack(t: &FmuTarget, bins: &[Binary], out: &Path, standard: Standard) -> Resul
     }
     list.push_str("</ul>");
     files.push(("documentation/index.html".into(), (t.documentation)(&list).into_bytes()));
+    files.extend(extra.iter().cloned());
     write_zip(&out.join(standard.file_name(t.model_identifier)), &files)
 }
 
