@@ -43,3 +43,9 @@ def autopilot_fmu() -> pathlib.Path:
 @pytest.fixture(scope="session")
 def autopilot_dir(autopilot_fmu, tmp_path_factory) -> pathlib.Path:
     return pathlib.Path(extract(str(autopilot_fmu), str(tmp_path_factory.mktemp("autopilot"))))
+
+
+def pytest_configure(config):
+    # fmpy 0.3.32's cross-check band imports scipy.ndimage.filters, which
+    # SciPy deprecates: a warning per call, about fmpy, not about our FMUs
+    config.addinivalue_line("filterwarnings", "ignore:Please import:DeprecationWarning")
