@@ -76,6 +76,27 @@ pub struct CsvSink {
     path: std::path::PathBuf,
     out: BufWriter<File>,
     pending: usize,
+    line: Vec<u8>,
+    digits: ryu::Buffer,
+}
+
+/// `v` as Rust's `{:?}` writes it: the shortest decimal that reads back
+/// to the same f64. `ryu` finds the same digits several times faster, and
+/// writes the same text where `{:?}` writes no exponent (0 and
+/// 1e-4 ≤ |v| < 1e16) unless two shortest decimals are equally near `v`,
+/// which the two round differently. That can only happen when `v` is
+/// m / 2^j (m odd) with 0 < j < 26: for j ≥ 26 the exact decimal has more
+/// than 18 digits, so it is never halfway between two of at most 17, and
+/// an integer (j ≤ 0) below 1e14 is its own shortest decimal. Those go
+/// through `ryu`; the rest through `{:?}`. Written by hand because no crate
+/// promises Rust's own notation, and results.csv must not change.
+pub fn push_number(line: &mut Vec<u8>, v: f64, digits: &mut ryu::Buffer) {
+    if ryu_writes_as_rust(v) {
+        line.extend_from_slice(digits.format_finite(v).as_bytes());
+        return;
+    }
+    use std::io::Write as _;
+    let _ = write!(line, "{v:?}");
 }
 
 const FLUSH_EVERY: usize = 500;
@@ -86,20 +107,19 @@ impl CsvSink {
         let file = File::create(path).map_err(io("cannot create the results file"))?;
         let mut out = BufWriter::new(file);
         writeln!(out, "{}", columns.join(",")).map_err(io("write failed"))?;
-        Ok(CsvSink { path: path.to_path_buf(), out, pending: 0 })
+        Ok(CsvSink { path: path.to_path_buf(), out, pending: 0, line: Vec::with_capacity(1024), digits: ryu::Buffer::new() })
     }
 
     fn write_row(&mut self, values: &[f64]) -> Result<()> {
-        let out = &mut self.out;
-        let written = (|| -> std::io::Result<()> {
-            for (i, v) in values.iter().enumerate() {
-                if i > 0 {
-                    out.write_all(b",")?;
-                }
-                write!(out, "{v:?}")?;
+        self.line.clear();
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                self.line.push(b',');
             }
-            out.write_all(b"\n")
-        })();
+            push_number(&mut self.line, *v, &mut self.digits);
+        }
+        self.line.push(b'\n');
+        let written = self.out.write_all(&self.line);
         written.map_err(|source| Error::Results { path: self.path.clone(), what: "write failed", source })?;
         self.pending += 1;
         if self.pending >= FLUSH_EVERY {
@@ -114,6 +134,22 @@ impl CsvSink {
     }
 }
 
+fn ryu_writes_as_rust(v: f64) -> bool {
+    let a = v.abs();
+    if a == 0.0 {
+        return true;
+    }
+    if !(1e-4..1e14).contains(&a) {
+        return false;
+    }
+    // a normal number (it is ≥ 1e-4): v = m · 2^e with the 53-bit significand
+    let bits = a.to_bits();
+    let significand = (bits & ((1u64 << 52) - 1)) | (1u64 << 52);
+    let e = ((bits >> 52) & 0x7ff) as i64 - 1075;
+    let j = -(e + i64::from(significand.trailing_zeros()));
+    j <= 0 || j >= 26
+}
+
 impl Recorder for CsvSink {
     fn row(&mut self, values: &[f64]) -> Result<()> {
         self.write_row(values)
@@ -126,5 +162,36 @@ impl Recorder for CsvSink {
 impl Drop for CsvSink {
     fn drop(&mut self) {
         let _ = self.out.flush();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::push_number;
+
+    /// Every kind of number the rows hold is written as `{:?}` writes it.
+    #[test]
+    fn numbers_are_written_as_rust_writes_them() {
+        let mut digits = ryu::Buffer::new();
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut values = vec![0.0, -0.0, 1.0, 5.0, 0.1, 264.09, 1e-4, 1e-5, 1e-7, 1e14, 1e15, 1e16, 1e17, 123456789012345.6, 1.9897300000000003e15,
+            f64::MIN_POSITIVE, f64::MAX, f64::EPSILON, f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        for _ in 0..1_000_000 {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            let bits = f64::from_bits(seed);
+            // any bit pattern, numbers of every magnitude a run meets, and
+            // m / 2^j with few fraction bits, where ties between two
+            // shortest decimals live
+            values.push(bits);
+            values.push((seed % 1_000_000) as f64 / 1000.0 * 10f64.powi((seed % 24) as i32 - 8));
+            values.push((seed >> 11) as f64 / 2f64.powi((seed % 64) as i32));
+        }
+        for v in values {
+            let mut line = Vec::new();
+            push_number(&mut line, v, &mut digits);
+            assert_eq!(String::from_utf8(line).unwrap(), format!("{v:?}"), "{v:e}");
+        }
     }
 }

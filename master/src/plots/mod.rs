@@ -213,12 +213,17 @@ fn arrivals(t: &Trace) -> Result<Vec<(f64, String)>> {
 /// SVG paths (each PNG sits beside its SVG).
 pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
     let t = &o.trace;
-    let mut written = Vec::new();
     let both = [Entry { label: "vehicle", colour: VEHICLE, dashed: false }, Entry { label: "reference", colour: REFERENCE, dashed: true }];
+    // each figure is drawn on a thread of its own: rendering the PNGs is
+    // most of a run's time, and the figures share nothing but the trace
+    type Figure<'a> = Box<dyn FnOnce() -> Result<PathBuf> + Send + 'a>;
+    let mut figures: Vec<Figure<'_>> = Vec::new();
 
-    let p = dir.join("fig5_path_3d.svg");
-    path_3d(&p, t)?;
-    written.push(p);
+    figures.push(Box::new(|| {
+        let p = dir.join("fig5_path_3d.svg");
+        path_3d(&p, t)?;
+        Ok(p)
+    }));
 
     let pair = |name: &str, reference: &str, desc: &str| -> Result<Panel> {
         Ok(Panel::new(desc, vec![(col(t, name)?, VEHICLE, false), (col(t, reference)?, REFERENCE, true)]))
@@ -229,18 +234,22 @@ pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
         pair("z", "z_d", "depth z (m, down)")?,
         pair("psi", "psi_d", "heading ψ (rad)")?,
     ];
-    let p = dir.join("fig6_position_heading.svg");
-    time_figure(&p, "Fig. 6: position and heading against the reference", &both, t, &panels)?;
-    written.push(p);
+    figures.push(Box::new(move || {
+        let p = dir.join("fig6_position_heading.svg");
+        time_figure(&p, "Fig. 6: position and heading against the reference", &both, t, &panels)?;
+        Ok(p)
+    }));
 
     let panels = [
         Panel::new("surge force τ_X (N)", vec![(col(t, "tau_X")?, VEHICLE, false)]),
         Panel::new("heave force τ_Z (N)", vec![(col(t, "tau_Z")?, VEHICLE, false)]),
         Panel::new("yaw moment τ_N (N·m)", vec![(col(t, "tau_N")?, VEHICLE, false)]),
     ];
-    let p = dir.join("fig7_commands.svg");
-    time_figure(&p, "Fig. 7: the autopilot's commands", &[Entry { label: "command", colour: VEHICLE, dashed: false }], t, &panels)?;
-    written.push(p);
+    figures.push(Box::new(move || {
+        let p = dir.join("fig7_commands.svg");
+        time_figure(&p, "Fig. 7: the autopilot's commands", &[Entry { label: "command", colour: VEHICLE, dashed: false }], t, &panels)?;
+        Ok(p)
+    }));
 
     let truth = |p: &str| o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(p)).map(|(_, v)| *v);
     let mut panels = Vec::new();
@@ -252,10 +261,12 @@ pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
         }
         panels.push(panel);
     }
-    let p = dir.join("fig8_estimates.svg");
-    let entries = [Entry { label: "estimate", colour: VEHICLE, dashed: false }, Entry { label: "true value (the plant's)", colour: REFERENCE, dashed: true }];
-    time_figure(&p, "Fig. 8: parameter estimates against the plant's true values", &entries, t, &panels)?;
-    written.push(p);
+    figures.push(Box::new(move || {
+        let p = dir.join("fig8_estimates.svg");
+        let entries = [Entry { label: "estimate", colour: VEHICLE, dashed: false }, Entry { label: "true value (the plant's)", colour: REFERENCE, dashed: true }];
+        time_figure(&p, "Fig. 8: parameter estimates against the plant's true values", &entries, t, &panels)?;
+        Ok(p)
+    }));
 
     let [x, y, z, xd, yd, zd, psi, psid] =
         [col(t, "x")?, col(t, "y")?, col(t, "z")?, col(t, "x_d")?, col(t, "y_d")?, col(t, "z_d")?, col(t, "psi")?, col(t, "psi_d")?];
@@ -271,9 +282,15 @@ pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
     for panel in &mut panels {
         panel.marks = marks.clone();
     }
-    let p = dir.join("fig9_tracking_error.svg");
-    let entries = [Entry { label: "error", colour: VEHICLE, dashed: false }, Entry { label: "way-point reached (waypoint_index, from 0)", colour: MARK, dashed: true }];
-    time_figure(&p, "Fig. 9 (not in the paper): the tracking error, way-point arrivals marked", &entries, &te, &panels)?;
-    written.push(p);
-    Ok(written)
+    figures.push(Box::new(move || {
+        let p = dir.join("fig9_tracking_error.svg");
+        let entries = [Entry { label: "error", colour: VEHICLE, dashed: false }, Entry { label: "way-point reached (waypoint_index, from 0)", colour: MARK, dashed: true }];
+        time_figure(&p, "Fig. 9 (not in the paper): the tracking error, way-point arrivals marked", &entries, &te, &panels)?;
+        Ok(p)
+    }));
+
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = figures.into_iter().map(|f| scope.spawn(f)).collect();
+        handles.into_iter().map(|h| h.join().map_err(|_| anyhow!("drawing a figure panicked"))?).collect()
+    })
 }

@@ -74,6 +74,15 @@ pub fn finish(svg: String, path: &Path, size: (u32, u32)) -> Result<()> {
     let header = format!(r#"<svg width="{}" height="{}" viewBox="0 0 {} {}""#, w, h, px(w), px(h));
     let drawn = format!(r#"<svg width="{}" height="{}" viewBox="0 0 {} {}""#, px(w), px(h), px(w), px(h));
     let svg = svg.replacen(&drawn, &header, 1);
+    // plotters gives each element an `opacity`, which resvg composites as
+    // a layer of its own (a whole-canvas pixmap for each faint grid line:
+    // half the cost of a figure). Its lines and polylines are strokes
+    // alone and its polygons fills alone, for which `stroke-opacity` and
+    // `fill-opacity` draw exactly the same.
+    let svg = svg
+        .replace("<line opacity=", "<line stroke-opacity=")
+        .replace("<polyline fill=\"none\" opacity=", "<polyline fill=\"none\" stroke-opacity=")
+        .replace("<polygon opacity=", "<polygon fill-opacity=");
     std::fs::write(path, &svg).with_context(|| format!("{}: cannot write", path.display()))?;
     let png = png(&svg, 2.0)?;
     let png_path = path.with_extension("png");
@@ -94,5 +103,32 @@ pub fn png(svg: &str, zoom: f32) -> Result<Vec<u8>> {
     let size = tree.size().to_int_size().scale_by(zoom).ok_or_else(|| anyhow!("empty figure"))?;
     let mut pixmap = resvg::tiny_skia::Pixmap::new(size.width(), size.height()).ok_or_else(|| anyhow!("empty figure"))?;
     resvg::render(&tree, resvg::tiny_skia::Transform::from_scale(zoom, zoom), &mut pixmap.as_mut());
-    pixmap.encode_png().map_err(|err| anyhow!("PNG: {err}"))
+    encode(&pixmap)
+}
+
+/// The PNG of an opaque figure: RGB, fast compression (tiny-skia's own
+/// encoder writes RGBA at the default level, several times slower, for
+/// files a third larger).
+fn encode(pixmap: &resvg::tiny_skia::Pixmap) -> Result<Vec<u8>> {
+    let rgb: Vec<u8> = pixmap
+        .pixels()
+        .iter()
+        .flat_map(|p| {
+            let c = p.demultiply();
+            [c.red(), c.green(), c.blue()]
+        })
+        .collect();
+    if pixmap.pixels().iter().any(|p| p.alpha() != 255) {
+        return pixmap.encode_png().map_err(|err| anyhow!("PNG: {err}"));
+    }
+    let mut out = Vec::new();
+    let mut encoder = png::Encoder::new(&mut out, pixmap.width(), pixmap.height());
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    encoder.set_filter(png::FilterType::Up);
+    let mut writer = encoder.write_header().map_err(|err| anyhow!("PNG: {err}"))?;
+    writer.write_image_data(&rgb).map_err(|err| anyhow!("PNG: {err}"))?;
+    writer.finish().map_err(|err| anyhow!("PNG: {err}"))?;
+    Ok(out)
 }
