@@ -78,6 +78,11 @@ pub struct CsvSink {
     pending: usize,
     line: Vec<u8>,
     digits: ryu::Buffer,
+    every: usize,
+    seen: usize,
+    written: usize,
+    /// The last row offered, if it was not written: written at the end.
+    skipped: Option<Vec<f64>>,
 }
 
 /// `v` as Rust's `{:?}` writes it: the shortest decimal that reads back
@@ -107,7 +112,28 @@ impl CsvSink {
         let file = File::create(path).map_err(io("cannot create the results file"))?;
         let mut out = BufWriter::new(file);
         writeln!(out, "{}", columns.join(",")).map_err(io("write failed"))?;
-        Ok(CsvSink { path: path.to_path_buf(), out, pending: 0, line: Vec::with_capacity(1024), digits: ryu::Buffer::new() })
+        Ok(CsvSink {
+            path: path.to_path_buf(),
+            out,
+            pending: 0,
+            line: Vec::with_capacity(1024),
+            digits: ryu::Buffer::new(),
+            every: 1,
+            seen: 0,
+            written: 0,
+            skipped: None,
+        })
+    }
+
+    /// Write every `n`-th row (the first, the n+1-th, …) and the last.
+    pub fn every(mut self, n: usize) -> Self {
+        self.every = n.max(1);
+        self
+    }
+
+    /// The rows in the file so far.
+    pub fn rows(&self) -> usize {
+        self.written
     }
 
     fn write_row(&mut self, values: &[f64]) -> Result<()> {
@@ -152,9 +178,21 @@ fn ryu_writes_as_rust(v: f64) -> bool {
 
 impl Recorder for CsvSink {
     fn row(&mut self, values: &[f64]) -> Result<()> {
+        self.seen += 1;
+        if (self.seen - 1) % self.every != 0 {
+            self.skipped = Some(values.to_vec());
+            return Ok(());
+        }
+        self.skipped = None;
+        self.written += 1;
         self.write_row(values)
     }
+    /// At the end of a run (or a fault): the last row too, then to disk.
     fn flush(&mut self) -> Result<()> {
+        if let Some(last) = self.skipped.take() {
+            self.written += 1;
+            self.write_row(&last)?;
+        }
         self.flush_now()
     }
 }

@@ -38,6 +38,8 @@ pub struct System {
     pub record: Vec<Port>,
     /// The file's events, by time.
     pub events: Vec<Event>,
+    /// results.csv holds every this many rows, and the last.
+    pub record_every: usize,
 }
 
 /// Inputs set at a time of the run (`[[event]]` of the system file).
@@ -108,6 +110,7 @@ impl System {
             stop_when,
             record,
             events,
+            record_every: r.record_every,
         })
     }
 

@@ -45,7 +45,7 @@ pub fn run_system(
     let mut sys = system::System::load_with(system_file, overrides)?;
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
     let csv = out.join("results.csv");
-    let mut sink = record::CsvSink::create(&csv, &cosim::columns(&sys))?;
+    let mut sink = record::CsvSink::create(&csv, &cosim::columns(&sys))?.every(sys.record_every);
     let bar = progress.then(|| {
         let n = ((sys.stop_time - sys.start_time) / sys.step).round() as u64;
         let bar = indicatif::ProgressBar::new(n);
@@ -59,6 +59,7 @@ pub fn run_system(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
+    let rows = sink.rows();
     drop(sink);
     let summary = summary::summarize(&system_file.display().to_string(), &outcome);
     let summary_path = out.join("summary.json");
@@ -66,7 +67,7 @@ pub fn run_system(
         .with_context(|| format!("{}: cannot write", summary_path.display()))?;
     let mut files = RunFiles { csv, summary: summary_path, plots: Vec::new() };
     if let Some(e) = outcome.error {
-        return Err(anyhow::Error::from(e).context(format!("run stopped at t = {} s; {} rows kept in {}", outcome.t_end, outcome.trace.rows.len(), files.csv.display())));
+        return Err(anyhow::Error::from(e).context(format!("run stopped at t = {} s; {} rows kept in {}", outcome.t_end, rows, files.csv.display())));
     }
     if plots {
         files.plots = plots::write_all(out, &outcome)?;

@@ -35,6 +35,10 @@ enum Command {
         /// End the run at this time (s) instead of the file's stop_time
         #[arg(long, value_name = "SECONDS", allow_hyphen_values = true)]
         stop_time: Option<f64>,
+        /// Write every N-th communication point to results.csv (and the
+        /// last), in place of the file's `[output] interval`
+        #[arg(long, value_name = "N")]
+        record_every: Option<usize>,
     },
     /// List an FMU's variables: causality, variability, type, unit, start, description
     Info(master::info::Args),
@@ -63,12 +67,12 @@ fn main() -> ExitCode {
     // and the summary are written, and the exit status is non-zero.
     let _ = ctrlc::set_handler(|| cosim::INTERRUPTED.store(true, std::sync::atomic::Ordering::Relaxed));
     let result = match cli.command {
-        Command::Run { system, out, no_plots, sets, stop_time } => {
+        Command::Run { system, out, no_plots, sets, stop_time, record_every } => {
             let stem = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
             let out = out.unwrap_or_else(|| PathBuf::from("results").join(stem));
             let progress = std::io::stdout().is_terminal();
             let overrides = match parse_sets(&sets) {
-                Ok(sets) => master::system::Overrides { sets, stop_time },
+                Ok(sets) => master::system::Overrides { sets, stop_time, record_every },
                 Err(e) => {
                     eprintln!("error: {e}");
                     return ExitCode::from(2);

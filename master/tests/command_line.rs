@@ -86,6 +86,28 @@ fn a_refused_value_is_said_once_where_it_was_given() {
 }
 
 #[test]
+fn record_every_thins_results_csv_and_keeps_the_last_row_and_the_summary() {
+    let (full, thin) = (scratch("every-full"), scratch("every-thin"));
+    let mission = paper_path();
+    let m = mission.to_str().unwrap();
+    assert!(master(&["run", "--no-plots", "--out", full.to_str().unwrap(), m]).status.success());
+    let r = master(&["run", "--no-plots", "--record-every", "100", "--out", thin.to_str().unwrap(), m]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let read = |d: &Path| std::fs::read_to_string(d.join("results.csv")).unwrap();
+    let (a, b) = (read(&full), read(&thin));
+    let (a, b): (Vec<&str>, Vec<&str>) = (a.lines().collect(), b.lines().collect());
+    // rows of t = 0, 1, 2, … s (every 100 steps of 0.01 s), then the last, 483.83 s
+    let want: Vec<&str> = a[1..].iter().step_by(100).copied().chain(std::iter::once(*a.last().unwrap())).collect();
+    assert_eq!(b[0], a[0], "the same columns");
+    assert_eq!(&b[1..], &want[..], "every 100th row of the full file, and its last");
+    assert!(b.last().unwrap().starts_with("483.83,"));
+    let summary = |d: &Path| std::fs::read_to_string(d.join("summary.json")).unwrap();
+    assert_eq!(summary(&full), summary(&thin), "the summary reads every step");
+    let r = master(&["run", "--no-plots", "--record-every", "0", "--out", thin.to_str().unwrap(), m]);
+    assert!(String::from_utf8_lossy(&r.stderr).contains("--record-every 0: must be 1 or more"));
+}
+
+#[test]
 fn info_lists_every_variable_with_its_unit() {
     use model_description::{Access, Interface};
     for (file, standard) in [("GannetPlant.fmu", "FMI 2.0"), ("GannetPlant-fmi3.fmu", "FMI 3.0")] {

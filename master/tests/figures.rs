@@ -46,7 +46,7 @@ fn every_figure_names_its_axes_keeps_its_legend_clear_and_renders() {
     let dir = std::env::temp_dir().join(format!("gannet-figures-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let (system, _sys_dir) = common::system_file("figures", &common::paper());
-    let overrides = Overrides { sets: Vec::new(), stop_time: Some(150.0) };
+    let overrides = Overrides { stop_time: Some(150.0), ..Default::default() };
     master::capture::install(false);
     let (_, files) = master::run_system(&system, &overrides, &dir, true, false).unwrap();
     let names: Vec<String> = files.plots.iter().map(|p| p.file_name().unwrap().to_string_lossy().into_owned()).collect();

@@ -76,6 +76,9 @@ pub struct Connection {
 pub struct Output {
     /// The columns of results.csv; every non-String output when absent.
     pub record: Option<Vec<Spanned<String>>>,
+    /// Seconds between the rows of results.csv, a whole number of steps;
+    /// every step when absent. The last row is always written.
+    pub interval: Option<Spanned<f64>>,
 }
 
 /// One instance as the engine loads it: checked before any FMU is opened.

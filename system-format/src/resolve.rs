@@ -117,6 +117,8 @@ pub struct Resolved {
     pub record: Option<Vec<Port>>,
     /// The file's events, by time (the file's order at equal times).
     pub events: Vec<Event>,
+    /// results.csv holds every this many communication points (and the last).
+    pub record_every: usize,
 }
 
 /// A change during the run: at the first communication point t_k with
@@ -160,6 +162,8 @@ pub struct Overrides {
     /// read as the variable's type (a String's text as it is).
     pub sets: Vec<(String, String)>,
     pub stop_time: Option<f64>,
+    /// In place of the file's `[output] interval`: every this many steps.
+    pub record_every: Option<usize>,
 }
 
 /// Resolve `file` against `models`, one per instance in the file's order.
@@ -181,6 +185,12 @@ pub fn resolve_with<V: Var>(
             return Err(Error::Argument { argument: format!("--stop-time {stop}"), message });
         }
         r.stop_time = stop;
+    }
+    if let Some(n) = overrides.record_every {
+        if n == 0 {
+            return Err(Error::Argument { argument: "--record-every 0".into(), message: "must be 1 or more".into() });
+        }
+        r.record_every = n;
     }
     for (target, text) in &overrides.sets {
         let fail = |message: String| Error::Argument { argument: format!("--set {target}={text}"), message };
@@ -303,6 +313,16 @@ fn resolve_file<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]
         Some(list) => Some(list.iter().map(find).collect::<Result<Vec<_>, _>>()?),
         None => None,
     };
+    let record_every = match &file.output.interval {
+        None => 1,
+        Some(i) => {
+            let n = (*i.get_ref() / step).round();
+            if !(n >= 1.0 && (n * step - *i.get_ref()).abs() <= 1e-9 * step.max(1.0)) {
+                return src.err(i.span(), format!("interval = {} s is not a whole number of steps of {step} s", i.get_ref()));
+            }
+            n as usize
+        }
+    };
     let mut events = Vec::new();
     for e in &file.events {
         let time = *e.time.get_ref();
@@ -345,6 +365,7 @@ fn resolve_file<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]
         stop_when,
         record,
         events,
+        record_every,
     })
 }
 

@@ -132,3 +132,14 @@ fn event_refusals_name_line_and_column() {
         assert!(e.starts_with(want), "expected `{want}`, got `{e}`");
     }
 }
+
+#[test]
+fn the_output_interval_is_a_whole_number_of_steps() {
+    let ok = format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\n[output]\ninterval = 0.5\n");
+    assert_eq!(read(&ok, &[0]).unwrap().record_every, 5);
+    let none = format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\n");
+    assert_eq!(read(&none, &[0]).unwrap().record_every, 1);
+    let bad = format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\n[output]\ninterval = 0.25\n");
+    let e = read(&bad, &[0]).unwrap_err();
+    assert!(e.starts_with("system.toml:7:12: interval = 0.25 s is not a whole number of steps of 0.1 s"), "{e}");
+}
