@@ -170,10 +170,31 @@ fn read_row(sys: &mut System, groups: &[RecordGroup], row: &mut [f64], real: &mu
 /// stepped at t0 + k·h itself, which differs from it by at most an ulp or
 /// two, well inside every FMU's tolerance on the communication point.
 pub fn communication_time(t0: f64, h: f64, k: usize) -> f64 {
-    let t = t0 + k as f64 * h;
-    match (0..=12).map(|d| 10f64.powi(d)).find(|scale| (h * scale).round() / scale == h) {
-        Some(scale) => (t * scale).round() / scale,
-        None => t,
+    Clock::new(t0, h).time(k)
+}
+
+/// [`communication_time`] with the decimals of h found once, for a loop.
+#[derive(Debug, Clone, Copy)]
+pub struct Clock {
+    t0: f64,
+    h: f64,
+    /// 10^d for the d decimals of h, if it has at most 12.
+    scale: Option<f64>,
+}
+
+impl Clock {
+    pub fn new(t0: f64, h: f64) -> Clock {
+        let scale = (0..=12).map(|d| 10f64.powi(d)).find(|scale| (h * scale).round() / scale == h);
+        Clock { t0, h, scale }
+    }
+
+    /// t_k as the decimal the user meant.
+    pub fn time(&self, k: usize) -> f64 {
+        let t = self.t0 + k as f64 * self.h;
+        match self.scale {
+            Some(scale) => (t * scale).round() / scale,
+            None => t,
+        }
     }
 }
 
@@ -213,9 +234,10 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
         parameters: parameters.clone(),
     };
     let mut next_event = 0;
+    let clock = Clock::new(t0, h);
     for k in 0..=n_max {
         let t = t0 + k as f64 * h;
-        row[0] = communication_time(t0, h, k);
+        row[0] = clock.time(k);
         let t_decimal = row[0];
         let step = (|| -> Result<bool> {
             while let Some(e) = sys.events.get(next_event).filter(|e| system_format::is_due(e.time, t)) {
@@ -263,7 +285,7 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
         }
         if INTERRUPTED.load(Ordering::Relaxed) {
             recorder.flush()?;
-            let t_next = communication_time(t0, h, k + 1);
+            let t_next = clock.time(k + 1);
             return Ok(ended(false, t_next, k + 1, Some(Error::Interrupted { t: t_next })));
         }
     }

@@ -17,12 +17,13 @@ pub fn run(plant: PlantParams, config: AutopilotConfig, h: f64, stop_time: f64, 
     let n_max = (stop_time / h).round() as usize;
     let mut events = Vec::new();
     let mut row = [0.0; 30];
+    let clock = cosim::Clock::new(0.0, h);
     for k in 0..=n_max {
         let t_model = if k == 0 { 0.0 } else { (k - 1) as f64 * h + h };
         let m = Measurement { eta: plant.eta, nu: plant.nu };
         events.clear();
         let c = ap.command(t_model, &m, &mut events);
-        row[0] = cosim::communication_time(0.0, h, k);
+        row[0] = clock.time(k);
         row[1..7].copy_from_slice(plant.eta.as_slice());
         row[7..13].copy_from_slice(plant.nu.as_slice());
         row[13..16].copy_from_slice(&c.tau());

@@ -127,10 +127,11 @@ pub fn main(args: Args) -> Result<()> {
     // they are), so an output that depends directly on an input shows the
     // input of the step just taken.
     apply(&mut fmu, 0.0)?;
+    let clock = cosim::Clock::new(0.0, args.step);
     for k in 0..=n {
         let t = k as f64 * args.step;
         fmu.get_real(&vrs, &mut values)?;
-        let t_decimal = cosim::communication_time(0.0, args.step, k);
+        let t_decimal = clock.time(k);
         writeln!(out, "{t_decimal:?},{}", values.iter().map(|v| format!("{v:?}")).collect::<Vec<_>>().join(","))?;
         if k < n {
             if k > 0 {
