@@ -98,6 +98,7 @@ def fmpy_loop():
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--repeats", type=int, default=5)
+    p.add_argument("--json", action="store_true", help="print the medians (seconds) as JSON only, for `gannet-master bench --others`")
     args = p.parse_args()
     log_output_level(CosimLogLevel.ERROR)
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench-masters-"))
@@ -119,6 +120,11 @@ def main():
         seconds, k = fmpy_loop()
         assert k == steps, (k, steps)
         times["fmpy loop"].append(seconds)
+    if args.json:
+        import json
+        print(json.dumps({name: statistics.median(ts) for name, ts in times.items()}))
+        shutil.rmtree(work, ignore_errors=True)
+        return
     base = statistics.median(times["gannet-master run"])
     print(f"paper mission, {steps} steps, medians of {args.repeats} repeats ({time.strftime('%Y-%m-%d')})")
     print("| master | seconds (median) | min–max | µs per step | × gannet-master |")

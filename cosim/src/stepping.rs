@@ -53,6 +53,9 @@ struct RecordGroup {
     ty: VarType,
     vrs: Vec<u32>,
     columns: Vec<usize>,
+    /// The first column, if the columns follow each other: the FMU then
+    /// writes straight into the row.
+    start: Option<usize>,
 }
 
 fn record_groups(sys: &System) -> Vec<RecordGroup> {
@@ -63,8 +66,12 @@ fn record_groups(sys: &System) -> Vec<RecordGroup> {
                 g.vrs.push(p.var.vr);
                 g.columns.push(col + 1);
             }
-            None => groups.push(RecordGroup { fmu: p.fmu, ty: p.var.ty, vrs: vec![p.var.vr], columns: vec![col + 1] }),
+            None => groups.push(RecordGroup { fmu: p.fmu, ty: p.var.ty, vrs: vec![p.var.vr], columns: vec![col + 1], start: None }),
         }
+    }
+    for g in &mut groups {
+        let first = g.columns[0];
+        g.start = g.columns.iter().enumerate().all(|(i, &c)| c == first + i).then_some(first);
     }
     groups
 }
@@ -142,12 +149,15 @@ fn read_row(sys: &mut System, groups: &[RecordGroup], row: &mut [f64], real: &mu
         let n = g.vrs.len();
         let f = &mut sys.fmus[g.fmu];
         match g.ty {
-            VarType::Real => {
-                f.get_real(&g.vrs, &mut real[..n])?;
-                for (c, v) in g.columns.iter().zip(&real[..n]) {
-                    row[*c] = *v;
+            VarType::Real => match g.start {
+                Some(c) => f.get_real(&g.vrs, &mut row[c..c + n])?,
+                None => {
+                    f.get_real(&g.vrs, &mut real[..n])?;
+                    for (c, v) in g.columns.iter().zip(&real[..n]) {
+                        row[*c] = *v;
+                    }
                 }
-            }
+            },
             VarType::Integer | VarType::Boolean => {
                 if g.ty == VarType::Integer {
                     f.get_integer(&g.vrs, &mut int[..n])?;

@@ -26,7 +26,7 @@ pub use snapshot::Snapshot;
 mod uri;
 
 pub use instance::{DiscreteStates, Kind};
-pub use model::{Events, FmuModel};
+pub use model::{check_real_blocks, Events, FmuModel, RealBlock};
 pub use uri::resource_dir_from_uri;
 
 /// Re-exported so that the export macro can name it from the user's crate.

@@ -13,12 +13,75 @@ impl Events {
     }
 }
 
+/// Real variables with consecutive value references whose values the model
+/// keeps side by side (η, ν or τ as one vector): a get or set of a run of
+/// them is one slice copy instead of one accessor call per value. Element
+/// `i` is the variable at value reference `first_vr + i`; it must be
+/// exactly what that variable's accessors in the table read and write,
+/// which [`check_real_blocks`] verifies (each model's tests call it).
+pub struct RealBlock<M> {
+    pub first_vr: u32,
+    pub len: u32,
+    pub get: fn(&M) -> &[f64],
+    pub get_mut: fn(&mut M) -> &mut [f64],
+}
+
+impl<M> RealBlock<M> {
+    pub(crate) fn holds(&self, vr: u32) -> bool {
+        vr >= self.first_vr && vr - self.first_vr < self.len
+    }
+}
+
+/// Check `M::REAL_BLOCKS` against the table: every element is a Real of
+/// the table at its value reference, the table's getter reads what the
+/// block holds, and the table's setter (if any) changes the model exactly
+/// as writing the block does (compared in the FMU state's serialized form).
+/// No two blocks overlap.
+pub fn check_real_blocks<M: FmuModel>() -> Result<(), String> {
+    use model_description::Access;
+    let bytes = |m: &M| postcard::to_stdvec(m).map_err(|e| e.to_string());
+    for (k, b) in M::REAL_BLOCKS.iter().enumerate() {
+        let at = |i: u32| format!("block {k} (value references {}..={}), element {i}", b.first_vr, b.first_vr + b.len - 1);
+        if (b.get)(&M::default()).len() != b.len as usize {
+            return Err(format!("{}: the slice has {} elements", at(0), (b.get)(&M::default()).len()));
+        }
+        if let Some(o) = M::REAL_BLOCKS[..k].iter().position(|c| (b.first_vr..b.first_vr + b.len).any(|vr| c.holds(vr))) {
+            return Err(format!("{} overlaps block {o}", at(0)));
+        }
+        for i in 0..b.len {
+            let vr = b.first_vr + i;
+            let Some(v) = M::VARIABLES.iter().find(|v| v.value_reference == vr && matches!(v.access, Access::Real { .. })) else {
+                return Err(format!("{}: no Real variable has value reference {vr}", at(i)));
+            };
+            let Access::Real { get, set, .. } = &v.access else { unreachable!() };
+            let value = 1.25 + f64::from(i);
+            let mut m = M::default();
+            (b.get_mut)(&mut m)[i as usize] = value;
+            if get(&m) != value {
+                return Err(format!("{}: `{}` reads {} where the block holds {value}", at(i), v.name, get(&m)));
+            }
+            if let Some(set) = set {
+                let mut by_table = M::default();
+                set(&mut by_table, value);
+                if bytes(&by_table)? != bytes(&m)? {
+                    return Err(format!("{}: setting `{}` changes the model otherwise than writing the block", at(i), v.name));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A model that the FMI layer can export.
 ///
 /// The variable table ([`Interface::VARIABLES`]) serves every get and set;
 /// `Default` is the start; `Clone` and serde give FMU state save/restore, so
 /// everything that evolves must live in the struct.
 pub trait FmuModel: Interface + Clone + Serialize + DeserializeOwned {
+    /// Runs of Real variables kept side by side, for bulk get and set
+    /// (none by default: every value goes through its accessor).
+    const REAL_BLOCKS: &'static [RealBlock<Self>] = &[];
+
     /// Called by `fmi2ExitInitializationMode`: check the parameters (the
     /// error names the one at fault) and set up the initial state.
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), String>;

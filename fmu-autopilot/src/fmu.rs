@@ -8,7 +8,7 @@
 
 use crate::config::AutopilotConfig;
 use crate::{Autopilot, Command, Measurement};
-use fmi_export::{Events, FmuModel};
+use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -149,6 +149,12 @@ impl Interface for MracAutopilotFmu {
 }
 
 impl FmuModel for MracAutopilotFmu {
+    /// The measured η (1..=6) and ν (7..=12) are vectors: one copy each.
+    const REAL_BLOCKS: &'static [RealBlock<Self>] = &[
+        RealBlock { first_vr: 1, len: 6, get: |m| m.meas.eta.as_slice(), get_mut: |m| m.meas.eta.as_mut_slice() },
+        RealBlock { first_vr: 7, len: 6, get: |m| m.meas.nu.as_slice(), get_mut: |m| m.meas.nu.as_mut_slice() },
+    ];
+
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
         self.autopilot.config.validate()?;
         self.autopilot = Autopilot::new(self.autopilot.config.clone());

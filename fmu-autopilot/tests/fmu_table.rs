@@ -25,3 +25,8 @@ fn the_spec_names_are_there() {
     assert_eq!((ty("waypoint_index"), ty("mission_complete"), ty("waypoints")),
                (VariableType::Integer, VariableType::Boolean, VariableType::String));
 }
+
+#[test]
+fn the_bulk_blocks_agree_with_the_table() {
+    fmi_export::check_real_blocks::<MracAutopilotFmu>().unwrap();
+}

@@ -6,7 +6,7 @@
 //! on the inputs directly (`dependencies=""`).
 
 use crate::{Plant, Vector3, Vector6};
-use fmi_export::{Events, FmuModel};
+use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{ContinuousState, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
@@ -149,6 +149,13 @@ impl Interface for GannetPlantFmu {
 }
 
 impl FmuModel for GannetPlantFmu {
+    /// τ (1..=6), η (10..=15) and ν (16..=21) are vectors: one copy each.
+    const REAL_BLOCKS: &'static [RealBlock<Self>] = &[
+        RealBlock { first_vr: 1, len: 6, get: |m| m.tau.as_slice(), get_mut: |m| m.tau.as_mut_slice() },
+        RealBlock { first_vr: 10, len: 6, get: |m| m.plant.eta.as_slice(), get_mut: |m| m.plant.eta.as_mut_slice() },
+        RealBlock { first_vr: 16, len: 6, get: |m| m.plant.nu.as_slice(), get_mut: |m| m.plant.nu.as_mut_slice() },
+    ];
+
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), String> {
         self.plant.params.validate()?;
         self.plant.reset_state();

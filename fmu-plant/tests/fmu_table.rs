@@ -57,3 +57,8 @@ fn continuous_states_follow_the_states_table() {
     let psi_dot = (x[10] * x[3].sin() + x[11] * x[3].cos()) / x[4].cos();
     assert!((dx[5] - psi_dot).abs() < 1e-12, "psi' = (q sin phi + r cos phi) / cos theta: {} vs {psi_dot}", dx[5]);
 }
+
+#[test]
+fn the_bulk_blocks_agree_with_the_table() {
+    fmi_export::check_real_blocks::<GannetPlantFmu>().unwrap();
+}

@@ -44,7 +44,7 @@ enum Command {
     Info(master::info::Args),
     /// Simulate one FMU alone with inputs from a CSV, like `fmpy simulate`
     Simulate(master::simulate::Args),
-    /// Benchmark: the paper mission through FMI against direct calls of the model crates
+    /// Benchmark: FMI against direct calls, the whole run, a campaign, other masters
     Bench(master::bench::Args),
     /// Run a campaign (many missions over drawn parameters) on every core
     Campaign(master::campaign::Args),

@@ -143,3 +143,22 @@ fn every_option_of_every_subcommand_has_help_text() {
     let r = master(&["simulate", "--help"]);
     assert!(String::from_utf8_lossy(&r.stdout).contains("Without it every input keeps its start"));
 }
+
+/// `bench` prints each of its measurements, side by side, with a ratio and
+/// a scaling efficiency that are numbers (one repeat, the small campaign).
+#[test]
+fn bench_prints_every_measurement() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let smoke = root.join("campaigns/smoke.toml");
+    let r = master(&["bench", "--repeats", "1", "--system", paper_path().to_str().unwrap(), "--campaign", smoke.to_str().unwrap()]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let text = String::from_utf8_lossy(&r.stdout);
+    let value = |label: &str| -> f64 {
+        let line = text.lines().find(|l| l.contains(label)).unwrap_or_else(|| panic!("no `{label}` in\n{text}"));
+        line.split(label).nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap()
+    };
+    assert!(value("ratio FMI / direct:") > 1.0, "{text}");
+    assert!(value("results.csv every step, summary, figures:") > value("the same without the figures (--no-plots):"), "{text}");
+    assert!(text.contains("campaign ") && text.contains("(6 runs)"), "{text}");
+    assert!(value("scaling efficiency") > 0.0, "{text}");
+}

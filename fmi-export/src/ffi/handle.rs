@@ -79,13 +79,16 @@ impl<M: FmuModel> Handle<M> {
         Ok(())
     }
 
-    /// Boolean get into the standard's C boolean, one value at a time
-    /// through a stack slot (no allocation).
+    /// Boolean get into the standard's C boolean, up to 64 values a time
+    /// through a stack buffer (no allocation).
     pub fn get_booleans<B: CBool>(&mut self, vrs: &[u32], out: &mut [B]) -> CallResult {
-        for (vr, o) in vrs.iter().zip(out.iter_mut()) {
-            let mut b = [false];
-            self.inst.get_boolean(std::slice::from_ref(vr), &mut b)?;
-            *o = B::from_bool(b[0]);
+        let mut b = [false; 64];
+        for (vrs, out) in vrs.chunks(64).zip(out.chunks_mut(64)) {
+            let b = &mut b[..vrs.len()];
+            self.inst.get_boolean(vrs, b)?;
+            for (o, &v) in out.iter_mut().zip(b.iter()) {
+                *o = B::from_bool(v);
+            }
         }
         Ok(())
     }

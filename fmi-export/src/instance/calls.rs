@@ -42,6 +42,45 @@ const fn row(name: &'static str, allowed: &'static [Phase], model_exchange_only:
     Rule { name, allowed, model_exchange_only }
 }
 
+impl Phase {
+    /// This phase's bit in a [`PhaseSet`].
+    #[inline(always)]
+    pub(super) const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
+/// A set of phases as bits, so that a check is one `and`.
+pub(super) type PhaseSet = u8;
+
+const fn phase_set(phases: &[Phase]) -> PhaseSet {
+    let mut set = 0;
+    let mut i = 0;
+    while i < phases.len() {
+        set |= phases[i].bit();
+        i += 1;
+    }
+    set
+}
+
+/// The table's `allowed` column as bits, built at compile time, with the
+/// Model Exchange calls left out for a Co-Simulation instance: indexed by
+/// kind, then call.
+const ALLOWED: [[PhaseSet; Call::ALL.len()]; 2] = {
+    let mut sets = [[0; Call::ALL.len()]; 2];
+    let mut i = 0;
+    while i < Call::ALL.len() {
+        let rule = Call::ALL[i].rule();
+        let set = phase_set(rule.allowed);
+        sets[Kind::ModelExchange as usize][Call::ALL[i] as usize] = set;
+        if !rule.model_exchange_only {
+            sets[Kind::CoSimulation as usize][Call::ALL[i] as usize] = set;
+        }
+        i += 1;
+    }
+    sets
+};
+
 impl Call {
     pub const ALL: [Call; 14] = [
         Call::SetupExperiment,
@@ -85,8 +124,7 @@ impl Call {
 /// the variable (FMI 2.0 4.2.4 and 3.2.3): before the first step, those
 /// with an exact or approximate start (and inputs); in step mode and event
 /// mode, inputs and tunable parameters; in continuous-time mode, inputs only.
-#[inline]
-pub(super) fn settable_in(phase: Phase, before_step: bool, in_step: bool, input: bool) -> bool {
+pub(super) const fn settable_in(phase: Phase, before_step: bool, in_step: bool, input: bool) -> bool {
     match phase {
         Inst | Init => before_step,
         Step | Event => in_step,
@@ -95,34 +133,57 @@ pub(super) fn settable_in(phase: Phase, before_step: bool, in_step: bool, input:
     }
 }
 
+/// The phases in which a variable with these flags may be set: the rows of
+/// [`settable_in`] as bits, found once per variable at instantiation.
+pub(super) const fn settable_set(before_step: bool, in_step: bool, input: bool) -> PhaseSet {
+    let all = [Inst, Init, Step, Event, Cont, Term, Failed];
+    let mut set = 0;
+    let mut i = 0;
+    while i < all.len() {
+        if settable_in(all[i], before_step, in_step, input) {
+            set |= all[i].bit();
+        }
+        i += 1;
+    }
+    set
+}
+
 impl<M: FmuModel> Instance<M> {
     /// Refuse `call` unless the table allows it in the current phase (and
-    /// for this kind of instance).
-    #[inline]
+    /// for this kind of instance): one load and one `and` with the sets
+    /// built at compile time.
+    #[inline(always)]
     pub(super) fn require(&self, call: Call) -> CallResult {
-        let rule = call.rule();
-        if rule.model_exchange_only && self.kind != Kind::ModelExchange {
-            return Err(Fail::error(format!(
-                "{} is a Model Exchange function; this is a Co-Simulation instance",
-                rule.name
-            )));
-        }
-        if rule.allowed.contains(&self.phase) {
+        if ALLOWED[self.kind as usize][call as usize] & self.phase.bit() != 0 {
             Ok(())
         } else {
-            let allowed: Vec<String> = rule.allowed.iter().map(|p| format!("{p:?}")).collect();
-            Err(Fail::error(format!(
-                "not allowed in phase {:?} (allowed in {}); {} ignored",
-                self.phase,
-                allowed.join(", "),
-                rule.name
-            )))
+            Err(self.refuse(call))
         }
     }
 
-    /// May a variable with these flags be set now?
-    #[inline]
-    pub(super) fn settable_now(&self, before_step: bool, in_step: bool, input: bool) -> bool {
-        settable_in(self.phase, before_step, in_step, input)
+    /// Why the table refuses `call` now.
+    #[cold]
+    #[inline(never)]
+    fn refuse(&self, call: Call) -> Fail {
+        let rule = call.rule();
+        if rule.model_exchange_only && self.kind != Kind::ModelExchange {
+            return Fail::error(format!(
+                "{} is a Model Exchange function; this is a Co-Simulation instance",
+                rule.name
+            ));
+        }
+        let allowed: Vec<String> = rule.allowed.iter().map(|p| format!("{p:?}")).collect();
+        Fail::error(format!(
+            "not allowed in phase {:?} (allowed in {}); {} ignored",
+            self.phase,
+            allowed.join(", "),
+            rule.name
+        ))
+    }
+
+    /// May a variable settable in `phases` be set now?
+    #[inline(always)]
+    pub(super) fn settable_now(&self, phases: PhaseSet) -> bool {
+        phases & self.phase.bit() != 0
     }
 }

@@ -124,7 +124,7 @@ impl<M: FmuModel> Instance<M> {
         logging_on: bool,
         resource_dir: Option<PathBuf>,
     ) -> Self {
-        let slots = Slots::new(M::VARIABLES);
+        let slots = Slots::new(M::VARIABLES, M::REAL_BLOCKS);
         Instance {
             name: name.to_string(),
             kind: Kind::CoSimulation,

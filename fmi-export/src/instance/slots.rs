@@ -1,6 +1,8 @@
 //! The variable table indexed by value reference, per type: resolved once
 //! at instantiation, so that a get or set is one load and one call.
 
+use super::calls::{settable_set, PhaseSet};
+use crate::model::RealBlock;
 use model_description::{Access, Causality, Initial, Variability, Variable};
 
 /// One settable-or-readable scalar of type `T`, resolved from the table
@@ -10,14 +12,13 @@ use model_description::{Access, Causality, Initial, Variability, Variable};
 /// one call.
 pub(super) struct Slot<M, T> {
     pub(super) row: u16,
+    /// The phases in which a set may change it (the call table's
+    /// `settable_in`, as bits).
+    pub(super) settable: PhaseSet,
+    /// For a Real in one of the model's [`RealBlock`]s: the block's index.
+    pub(super) block: Option<u8>,
     pub(super) get: fn(&M) -> T,
     pub(super) set: Option<fn(&mut M, T)>,
-    /// settable in Instantiated and InitializationMode
-    pub(super) before_step: bool,
-    /// settable in step mode and event mode
-    pub(super) in_step: bool,
-    /// an input: settable in continuous-time mode
-    pub(super) input: bool,
 }
 
 impl<M, T> Clone for Slot<M, T> {
@@ -29,13 +30,13 @@ impl<M, T> Copy for Slot<M, T> {}
 
 pub(super) type SlotVec<M, T> = Vec<Option<Slot<M, T>>>;
 
-/// The slots of every type; strings keep their table row only, since their
-/// setters may refuse a value and run on a copy of the model.
+/// The slots of every type; strings keep their table row and phases only,
+/// since their setters may refuse a value and run on a copy of the model.
 pub(super) struct Slots<M> {
     pub(super) real: SlotVec<M, f64>,
     pub(super) integer: SlotVec<M, i32>,
     pub(super) boolean: SlotVec<M, bool>,
-    pub(super) string: Vec<Option<(u16, bool, bool, bool)>>,
+    pub(super) string: Vec<Option<(u16, PhaseSet)>>,
 }
 
 pub(super) fn put<T>(v: &mut Vec<Option<T>>, vr: u32, x: T) {
@@ -47,7 +48,7 @@ pub(super) fn put<T>(v: &mut Vec<Option<T>>, vr: u32, x: T) {
 }
 
 impl<M> Slots<M> {
-    pub(super) fn new(vars: &[Variable<M>]) -> Self {
+    pub(super) fn new(vars: &[Variable<M>], blocks: &[RealBlock<M>]) -> Self {
         let mut s = Slots { real: Vec::new(), integer: Vec::new(), boolean: Vec::new(), string: Vec::new() };
         for (i, v) in vars.iter().enumerate() {
             let row = i as u16;
@@ -59,12 +60,16 @@ impl<M> Slots<M> {
                 && (v.causality == Causality::Input
                     || (v.causality == Causality::Parameter && v.variability == Variability::Tunable));
             let input = v.is_settable() && v.causality == Causality::Input;
+            let settable = settable_set(before_step, in_step, input);
             let vr = v.value_reference;
             match &v.access {
-                Access::Real { get, set, .. } => put(&mut s.real, vr, Slot { row, get: *get, set: *set, before_step, in_step, input }),
-                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, get: *get, set: *set, before_step, in_step, input }),
-                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, get: *get, set: *set, before_step, in_step, input }),
-                Access::String { .. } => put(&mut s.string, vr, (row, before_step, in_step, input)),
+                Access::Real { get, set, .. } => {
+                    let block = blocks.iter().position(|b| b.holds(vr)).map(|i| i as u8);
+                    put(&mut s.real, vr, Slot { row, settable, block, get: *get, set: *set })
+                }
+                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, settable, block: None, get: *get, set: *set }),
+                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, settable, block: None, get: *get, set: *set }),
+                Access::String { .. } => put(&mut s.string, vr, (row, settable)),
             }
         }
         s

@@ -3,6 +3,22 @@
 
 use super::slots::{slot, SlotVec, Slots};
 use super::{Call, CallResult, Fail, Instance, Phase, Status};
+
+/// Copy `from` into `to` for as long as `vrs` (at least one) counts up
+/// from its first value reference, at most as many as both hold; return
+/// how many were copied. One loop, so a short run (η is six values) costs
+/// no call to `memcpy`.
+#[inline(always)]
+fn copy_run(vrs: &[u32], from: &[f64], to: &mut [f64]) -> usize {
+    let n = vrs.len().min(from.len()).min(to.len());
+    let first = vrs[0];
+    let mut k = 0;
+    while k < n && vrs[k] == first.wrapping_add(k as u32) {
+        to[k] = from[k];
+        k += 1;
+    }
+    k
+}
 use crate::model::{Events, FmuModel};
 use model_description::{Access, VariableType};
 
@@ -101,9 +117,50 @@ impl<M: FmuModel> Instance<M> {
 
     /// No Real that is not finite ever leaves the FMU: a model that produced
     /// one has failed (the error phase), and the call says which variable.
-    #[inline]
+    /// A run of value references inside one of the model's blocks is one
+    /// slice copy; the values are checked in one pass at the end.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
-        self.get_slots(VariableType::Real, |s| &s.real, vrs, out, |x: f64| x.is_finite(), Self::generated_real)
+        self.require_get()?;
+        let n = vrs.len().min(out.len());
+        let mut i = 0;
+        while i < n {
+            let vr = vrs[i];
+            match slot(&self.slots.real, vr) {
+                Some(s) => match s.block {
+                    Some(b) => {
+                        let block = &M::REAL_BLOCKS[b as usize];
+                        let data = &(block.get)(&self.model)[(vr - block.first_vr) as usize..];
+                        i += copy_run(&vrs[i..n], data, &mut out[i..n]);
+                    }
+                    None => {
+                        out[i] = (s.get)(&self.model);
+                        i += 1;
+                    }
+                },
+                None => {
+                    out[i] = self.not_in_table(VariableType::Real, vr, &Self::generated_real)?;
+                    i += 1;
+                }
+            }
+        }
+        if out[..n].iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            self.first_invalid(&vrs[..n], &out[..n])
+        }
+    }
+
+    /// The first table variable of a get whose value is not finite.
+    #[cold]
+    #[inline(never)]
+    fn first_invalid(&mut self, vrs: &[u32], out: &[f64]) -> CallResult {
+        for (&vr, v) in vrs.iter().zip(out) {
+            if let (false, Some(s)) = (v.is_finite(), slot(&self.slots.real, vr)) {
+                let row = s.row;
+                return Err(self.invalid_output(row, &v.to_string()));
+            }
+        }
+        Ok(())
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
@@ -150,19 +207,8 @@ impl<M: FmuModel> Instance<M> {
         valid: impl Fn(T) -> bool,
         describe: impl Fn(T) -> String,
     ) -> CallResult {
+        self.check_set(vt, &pick, vrs, values, valid, describe)?;
         let slots = pick(&self.slots);
-        let step_mode = self.phase == Phase::StepMode;
-        for (&vr, &value) in vrs.iter().zip(values) {
-            let s = slot(slots, vr).ok_or_else(|| Self::unknown(vt, vr))?;
-            let allowed = if step_mode { s.in_step } else { self.settable_now(s.before_step, s.in_step, s.input) };
-            if !allowed {
-                return Err(self.not_settable(s.row));
-            }
-            if !valid(value) {
-                let name = M::VARIABLES[s.row as usize].name;
-                return Err(Fail::error(format!("value {} for `{name}` is not finite; refused", describe(value))));
-            }
-        }
         for (&vr, &value) in vrs.iter().zip(values) {
             let s = slot(slots, vr).expect("checked above");
             (s.set.expect("settable slots have a setter"))(&mut self.model, value);
@@ -171,8 +217,56 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
+    /// The checks of a set, before anything changes: every value reference
+    /// known, settable in this phase, every value valid.
+    #[inline(always)]
+    fn check_set<T: Copy>(
+        &self,
+        vt: VariableType,
+        pick: impl Fn(&Slots<M>) -> &SlotVec<M, T>,
+        vrs: &[u32],
+        values: &[T],
+        valid: impl Fn(T) -> bool,
+        describe: impl Fn(T) -> String,
+    ) -> CallResult {
+        let slots = pick(&self.slots);
+        let phase = self.phase.bit();
+        for (&vr, &value) in vrs.iter().zip(values) {
+            let s = slot(slots, vr).ok_or_else(|| Self::unknown(vt, vr))?;
+            if s.settable & phase == 0 {
+                return Err(self.not_settable(s.row));
+            }
+            if !valid(value) {
+                let name = M::VARIABLES[s.row as usize].name;
+                return Err(Fail::error(format!("value {} for `{name}` is not finite; refused", describe(value))));
+            }
+        }
+        Ok(())
+    }
+
+    /// As [`Self::set_slots`], with a run of value references inside one
+    /// of the model's blocks written as one slice copy.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        self.set_slots(VariableType::Real, |s| &s.real, vrs, values, |x: f64| x.is_finite(), |x| x.to_string())
+        self.check_set(VariableType::Real, |s| &s.real, vrs, values, |x: f64| x.is_finite(), |x| x.to_string())?;
+        let n = vrs.len().min(values.len());
+        let mut i = 0;
+        while i < n {
+            let vr = vrs[i];
+            let s = slot(&self.slots.real, vr).expect("checked above");
+            match s.block {
+                Some(b) => {
+                    let block = &M::REAL_BLOCKS[b as usize];
+                    let data = &mut (block.get_mut)(&mut self.model)[(vr - block.first_vr) as usize..];
+                    i += copy_run(&vrs[i..n], &values[i..n], data);
+                }
+                None => {
+                    (s.set.expect("settable slots have a setter"))(&mut self.model, values[i]);
+                    i += 1;
+                }
+            }
+        }
+        self.outputs_stale = true;
+        Ok(())
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
@@ -188,14 +282,14 @@ impl<M: FmuModel> Instance<M> {
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> CallResult {
         let mut candidate = self.model.clone();
         for (&vr, &value) in vrs.iter().zip(values) {
-            let (row, before_step, in_step, input) = self
+            let (row, settable) = self
                 .slots
                 .string
                 .get(vr as usize)
                 .copied()
                 .flatten()
                 .ok_or_else(|| Self::unknown(VariableType::String, vr))?;
-            if !self.settable_now(before_step, in_step, input) {
+            if !self.settable_now(settable) {
                 return Err(self.not_settable(row));
             }
             let v = &M::VARIABLES[row as usize];
