@@ -33,9 +33,10 @@ pub enum Error {
     /// Connections the engine cannot order or transfer.
     #[error("{0}")]
     Schedule(String),
-    /// Writing the results.
-    #[error("{}: {what}: {source}", path.display())]
-    Results { path: PathBuf, what: &'static str, source: std::io::Error },
+    /// Writing the results. The I/O error is part of the message, not a
+    /// source, so that a chain of causes prints it once.
+    #[error("{}: {what}: {cause}", path.display())]
+    Results { path: PathBuf, what: &'static str, cause: std::io::Error },
     /// Ctrl-C: the rows up to `t` are kept.
     #[error("interrupted (Ctrl-C) at t = {t} s")]
     Interrupted { t: f64 },

@@ -108,7 +108,7 @@ const FLUSH_EVERY: usize = 500;
 
 impl CsvSink {
     pub fn create(path: &Path, columns: &[String]) -> Result<Self> {
-        let io = |what| move |source| Error::Results { path: path.to_path_buf(), what, source };
+        let io = |what| move |cause| Error::Results { path: path.to_path_buf(), what, cause };
         let file = File::create(path).map_err(io("cannot create the results file"))?;
         let mut out = BufWriter::new(file);
         writeln!(out, "{}", columns.join(",")).map_err(io("write failed"))?;
@@ -146,7 +146,7 @@ impl CsvSink {
         }
         self.line.push(b'\n');
         let written = self.out.write_all(&self.line);
-        written.map_err(|source| Error::Results { path: self.path.clone(), what: "write failed", source })?;
+        written.map_err(|cause| Error::Results { path: self.path.clone(), what: "write failed", cause })?;
         self.pending += 1;
         if self.pending >= FLUSH_EVERY {
             self.flush_now()?;
@@ -156,7 +156,7 @@ impl CsvSink {
 
     fn flush_now(&mut self) -> Result<()> {
         self.pending = 0;
-        self.out.flush().map_err(|source| Error::Results { path: self.path.clone(), what: "flushing failed", source })
+        self.out.flush().map_err(|cause| Error::Results { path: self.path.clone(), what: "flushing failed", cause })
     }
 }
 

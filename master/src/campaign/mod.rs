@@ -3,7 +3,9 @@
 //!
 //! * [`spec`]: the campaign file;
 //! * [`draw`]: what each run sets, a pure function of the run index;
-//! * [`report`]: the row of a run, `runs.csv`, `summary.json`, plots.
+//! * [`report`]: the row of a run, `summary.json`, plots;
+//! * [`table`]: `runs.csv`, written as runs complete and read back by
+//!   `--resume`, and the folder's fingerprint.
 //!
 //! Each worker thread loads its own FMU instances once (instances are not
 //! `Send`) and resets them between runs; runs are handed out one at a time,
@@ -13,6 +15,7 @@
 pub mod draw;
 pub mod report;
 pub mod spec;
+pub mod table;
 
 use cosim::INTERRUPTED;
 use crate::fmu::{Causality, Value, VarType};
@@ -48,6 +51,9 @@ pub struct Args {
     /// Print the number of runs (draws x level combinations) and exit
     #[arg(long)]
     print_runs: bool,
+    /// Continue an interrupted campaign in its --out folder: keep its rows, run the rest
+    #[arg(long)]
+    resume: bool,
 }
 
 /// Where a target goes and the value a `scale` multiplies.
@@ -151,16 +157,29 @@ impl<'a> Worker<'a> {
 
 /// Run `runs` of the campaign on `workers` threads; rows in run order.
 pub fn execute(c: &Campaign, runs: Range<usize>, workers: usize, bar: Option<&indicatif::ProgressBar>) -> Result<Vec<Row>> {
+    execute_each(c, runs, workers, bar, &mut |_| Ok(()))
+}
+
+/// As [`execute`], handing each row to `each` as its run completes (in
+/// the order they complete); an error of `each` stops the campaign.
+pub fn execute_each(
+    c: &Campaign,
+    runs: Range<usize>,
+    workers: usize,
+    bar: Option<&indicatif::ProgressBar>,
+    each: &mut dyn FnMut(&Row) -> Result<()>,
+) -> Result<Vec<Row>> {
     // load once here: a campaign that cannot start says so before any thread
     drop(Worker::new(c)?);
     let next = AtomicUsize::new(runs.start);
+    let stop = std::sync::atomic::AtomicBool::new(false);
     let (tx, rx) = std::sync::mpsc::channel::<Result<Row>>();
     let n = runs.len();
     let mut rows: Vec<Row> = Vec::with_capacity(n);
     std::thread::scope(|scope| -> Result<()> {
         for _ in 0..workers.max(1).min(n.max(1)) {
             let tx = tx.clone();
-            let (next, end) = (&next, runs.end);
+            let (next, end, stop) = (&next, runs.end, &stop);
             scope.spawn(move || {
                 let mut worker = match Worker::new(c) {
                     Ok(w) => w,
@@ -170,7 +189,7 @@ pub fn execute(c: &Campaign, runs: Range<usize>, workers: usize, bar: Option<&in
                     }
                 };
                 loop {
-                    if INTERRUPTED.load(Ordering::Relaxed) {
+                    if INTERRUPTED.load(Ordering::Relaxed) || stop.load(Ordering::Relaxed) {
                         return;
                     }
                     let r = next.fetch_add(1, Ordering::Relaxed);
@@ -187,7 +206,12 @@ pub fn execute(c: &Campaign, runs: Range<usize>, workers: usize, bar: Option<&in
         }
         drop(tx);
         for row in rx {
-            rows.push(row?);
+            let row = row?;
+            if let Err(e) = each(&row) {
+                stop.store(true, Ordering::Relaxed); // the workers stop at their next run
+                return Err(e);
+            }
+            rows.push(row);
             if let Some(b) = bar {
                 b.inc(1);
             }
@@ -208,38 +232,77 @@ fn level_columns(c: &Campaign) -> Vec<usize> {
 
 pub struct Written {
     pub rows: Vec<Row>,
+    /// Rows kept from an interrupted campaign (`--resume`).
+    pub kept: usize,
     pub summary: report::CampaignSummary,
     pub files: Vec<PathBuf>,
 }
 
 /// Run a campaign (or a chunk of it) and write its table, summary and plots.
 pub fn run_to(c: &Campaign, out: &Path, runs: Range<usize>, workers: usize, plots: bool, progress: bool) -> Result<Written> {
+    run_resumable(c, out, runs, workers, plots, progress, false)
+}
+
+/// [`run_to`], or with `resume` its continuation in `out`: the complete
+/// rows of `runs.csv` kept, a torn last row dropped, the missing runs run.
+/// `runs.csv` grows as runs complete; `summary.json` and the plots are
+/// written at the end, each whole or not at all.
+pub fn run_resumable(c: &Campaign, out: &Path, runs: Range<usize>, workers: usize, plots: bool, progress: bool, resume: bool) -> Result<Written> {
     std::fs::create_dir_all(out).with_context(|| format!("{}: cannot create the output folder", out.display()))?;
+    let drawn = c.drawn_columns();
+    let csv = out.join("runs.csv");
+    let fingerprint = table::Fingerprint::of(&c.path, &c.system, &runs)?;
+    let (mut rows, mut writer) = if resume && csv.exists() {
+        fingerprint.check(out)?;
+        let (kept, len) = table::read_complete(&csv, &drawn, &runs)?;
+        let next = runs.start + kept.len();
+        (kept, table::Writer::resume(&csv, len, next)?)
+    } else {
+        if resume && table::Fingerprint::path(out).exists() {
+            fingerprint.check(out)?;
+        }
+        fingerprint.write(out)?;
+        (Vec::new(), table::Writer::create(&csv, &drawn, runs.start)?)
+    };
+    let kept = rows.len();
+    let todo = runs.start + kept..runs.end;
     let bar = progress.then(|| {
-        let b = indicatif::ProgressBar::new(runs.len() as u64);
+        let b = indicatif::ProgressBar::new(todo.len() as u64);
         b.set_style(
             indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} runs {elapsed} (eta {eta})").expect("valid template"),
         );
         b
     });
-    let rows = execute(c, runs, workers, bar.as_ref())?;
+    if !todo.is_empty() {
+        let done = rows.len();
+        let new = execute_each(c, todo, workers, bar.as_ref(), &mut |row| writer.push(row.clone()))
+            .with_context(|| format!("{} of the campaign's rows are in {}", done, csv.display()))?;
+        rows.extend(new);
+    }
+    drop(writer);
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let drawn = c.drawn_columns();
-    let csv = out.join("runs.csv");
-    report::write_csv(&csv, &drawn, &rows)?;
     let summary = report::summarize(&c.path.display().to_string(), c.seed, c.draws, &drawn, &level_columns(c), &rows);
     let json = out.join("summary.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&summary)? + "\n").with_context(|| format!("{}: cannot write", json.display()))?;
+    table::write_atomic(&json, (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
     let mut files = vec![csv, json];
     if plots {
         let mut levels: Vec<Option<Vec<f64>>> =
             c.entries.iter().map(|e| if let Dist::Values(v) = &e.dist { Some(v.clone()) } else { None }).collect();
         levels.resize(drawn.len(), None);
-        files.extend(report::plots(out, &drawn, &levels, &rows)?);
+        // drawn in a folder of their own, then moved in: whole or not at all
+        let tmp = out.join(".plots.tmp");
+        let _ = std::fs::remove_dir_all(&tmp);
+        std::fs::create_dir_all(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
+        for p in report::plots(&tmp, &drawn, &levels, &rows)? {
+            let to = out.join(p.file_name().expect("a plot file"));
+            std::fs::rename(&p, &to).with_context(|| format!("{}: cannot write", to.display()))?;
+            files.push(to);
+        }
+        let _ = std::fs::remove_dir_all(&tmp);
     }
-    Ok(Written { rows, summary, files })
+    Ok(Written { rows, kept, summary, files })
 }
 
 pub fn main(args: Args) -> Result<()> {
@@ -259,14 +322,14 @@ pub fn main(args: Args) -> Result<()> {
     let out = args.out.unwrap_or_else(|| PathBuf::from("results/campaigns").join(stem));
     let progress = std::io::IsTerminal::is_terminal(&std::io::stderr());
     let start = std::time::Instant::now();
-    let w = run_to(&c, &out, runs.clone(), workers, !args.no_plots, progress)?;
+    let w = run_resumable(&c, &out, runs.clone(), workers, !args.no_plots, progress, args.resume)?;
     let secs = start.elapsed().as_secs_f64();
     print!("{}", w.summary.text());
-    println!(
-        "{} runs on {workers} worker(s) in {secs:.2} s ({:.1} runs/s)",
-        runs.len(),
-        runs.len() as f64 / secs
-    );
+    let ran = runs.len() - w.kept;
+    if w.kept > 0 {
+        println!("{} runs kept from the interrupted campaign in {}", w.kept, out.display());
+    }
+    println!("{ran} runs on {workers} worker(s) in {secs:.2} s ({:.1} runs/s)", ran as f64 / secs);
     for f in &w.files {
         println!("wrote {}", f.display());
     }

@@ -4,7 +4,7 @@
 //! error against each varied number.
 
 use crate::summary::Summary;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -85,28 +85,6 @@ pub fn header(drawn: &[String]) -> Vec<String> {
     h.extend(ESTIMATES.iter().map(|e| format!("{e}_error")));
     h.push("error".into());
     h
-}
-
-/// Numbers in Rust's shortest round-trip form: the CSV holds the doubles.
-fn num(x: Option<f64>) -> String {
-    x.map(|v| format!("{v}")).unwrap_or_default()
-}
-
-pub fn write_csv(path: &Path, drawn: &[String], rows: &[Row]) -> Result<()> {
-    let mut w = csv::Writer::from_path(path).with_context(|| format!("{}: cannot create", path.display()))?;
-    w.write_record(header(drawn))?;
-    for r in rows {
-        let mut rec = vec![r.run.to_string(), r.draw.to_string()];
-        rec.extend(r.numbers.iter().map(|x| num(Some(*x))));
-        rec.push(r.completed.to_string());
-        rec.extend([r.completion_time, Some(r.end_time), r.tracking_rms, r.tracking_max, r.heading_rms, r.heading_max].map(num));
-        rec.extend(r.max_abs_tau.map(num));
-        rec.extend(r.estimate_errors.map(num));
-        rec.push(r.error.clone().unwrap_or_default());
-        w.write_record(&rec)?;
-    }
-    w.flush().with_context(|| format!("{}: cannot write", path.display()))?;
-    Ok(())
 }
 
 /// Percentiles (linear interpolation between order statistics).
