@@ -134,3 +134,89 @@ def test_a_campaign_on_a_full_disk_says_which_file_and_leaves_valid_rows(master,
     assert rows[0][:2] == ["run", "draw"] and len(rows) > 2
     assert [int(r[0]) for r in rows[1:]] == list(range(len(rows) - 1)), "complete rows, in run order"
     print(f"full disk: {len(rows) - 1} complete rows of runs.csv kept")
+
+
+# --- Dask: a lost worker, an interrupted gathering, no shared file system
+
+def dask_campaign():
+    import sys
+    sys.path.insert(0, str(ROOT / "campaigns"))
+    import dask_campaign as d
+    return d
+
+
+def local_table(master, file, out):
+    r = campaign(master, file, out, "--workers", "2")
+    assert r.returncode == 0, r.stderr
+    return rows_of(out / "runs.csv")
+
+
+def test_a_dask_worker_killed_mid_campaign_loses_no_run(master, tmp_path):
+    d = dask_campaign()
+    local = local_table(master, BENCH, tmp_path / "local")
+    killed = {}
+
+    def kill_one_worker(client, futures):
+        # once a chunk is done (the others running or queued), kill a worker process
+        deadline = time.monotonic() + 60
+        while not any(f.done() for f in futures) and time.monotonic() < deadline:
+            time.sleep(0.02)
+        pids = client.run(os.getpid)
+        address, pid = sorted(pids.items())[0]
+        killed["pid"], killed["pending"] = pid, sum(not f.done() for f in futures)
+        os.kill(pid, signal.SIGKILL)
+
+    header, rows, _ = d.run(BENCH, tmp_path / "dask", workers=2, chunk=10, master=master, on_tasks=kill_one_worker)
+    assert killed["pending"] > 0, "the worker died while chunks were still to run"
+    with pytest.raises(ProcessLookupError):
+        os.kill(killed["pid"], 0)
+    assert [header] + rows == local
+    assert rows_of(tmp_path / "dask" / "runs.csv") == local
+    print(f"killed worker pid {killed['pid']} with {killed['pending']} of 12 chunks pending; all 120 runs once, table equal")
+
+
+def test_an_interrupted_dask_gathering_resumes_with_only_the_missing_runs(master, tmp_path):
+    d = dask_campaign()
+    local = local_table(master, BENCH, tmp_path / "local")
+    out = tmp_path / "dask"
+    d.run(BENCH, out, workers=2, chunk=20, master=master)
+    # as a crash of the gathering side leaves it: 37 complete rows and a torn one
+    lines = (out / "runs.csv").read_text().split("\n")
+    (out / "runs.csv").write_text("\n".join(lines[:38]) + "\n" + lines[38][:25])
+    submitted = {}
+    header, rows, _ = d.run(BENCH, out, workers=2, chunk=20, master=master, resume=True,
+                            on_tasks=lambda client, futures: submitted.setdefault("n", len(futures)))
+    assert submitted["n"] == 5, "runs 37..119 in chunks of 20"
+    assert [header] + rows == local and rows_of(out / "runs.csv") == local
+    other = tmp_path / "other.toml"
+    other.write_text(BENCH.read_text().replace("seed = 3", "seed = 4").replace("../missions/", str(ROOT / "missions") + "/"))
+    with pytest.raises(SystemExit, match="holds another campaign"):
+        d.run(other, out, workers=2, master=master, resume=True)
+
+
+def test_dask_workers_need_no_shared_file_system(master, tmp_path):
+    """The client's only copy of the files is deleted before any task is
+    submitted, no path of the project is ever given, and every worker
+    process runs in an empty folder: the workers can only use the bundle."""
+    d = dask_campaign()
+    local = local_table(master, SMOKE, tmp_path / "local")
+    client_side = tmp_path / "client"
+    for sub, files in [("campaigns", [SMOKE]), ("missions", [PAPER]),
+                       ("dist", [ROOT / "dist" / "GannetPlant.fmu", ROOT / "dist" / "MracAutopilot.fmu"])]:
+        (client_side / sub).mkdir(parents=True)
+        for f in files:
+            shutil.copy(f, client_side / sub / f.name)
+    shutil.copy(master, client_side / "gannet-master")
+    empty = tmp_path / "worker-cwd"
+    empty.mkdir()
+
+    def cut_off(client):
+        shutil.rmtree(client_side)
+        client.run(os.chdir, str(empty))
+        cwds = client.run(os.getcwd)
+        assert set(cwds.values()) == {str(empty)}
+
+    header, rows, _ = d.run(client_side / "campaigns" / "smoke.toml", tmp_path / "dask", workers=2, chunk=2,
+                            master=client_side / "gannet-master", before_tasks=cut_off)
+    assert not client_side.exists() and not any(empty.iterdir())
+    assert [header] + rows == local

@@ -54,6 +54,12 @@ pub struct Args {
     /// Continue an interrupted campaign in its --out folder: keep its rows, run the rest
     #[arg(long)]
     resume: bool,
+    /// Print the files a run needs (campaign, system file, FMUs), one a line, and exit
+    #[arg(long)]
+    print_files: bool,
+    /// Print the fingerprint of --first/--count (as fingerprint.json holds it) and exit
+    #[arg(long)]
+    print_fingerprint: bool,
 }
 
 /// Where a target goes and the value a `scale` multiplies.
@@ -312,10 +318,23 @@ pub fn main(args: Args) -> Result<()> {
         println!("{total}");
         return Ok(());
     }
+    if args.print_files {
+        let sys = System::load(&c.system)?;
+        let files = [c.path.clone(), c.system.clone()].into_iter().chain(sys.fmus.iter().map(|f| f.path.clone()));
+        for f in files {
+            let f = f.canonicalize().with_context(|| format!("{}: cannot find", f.display()))?;
+            println!("{}", f.display());
+        }
+        return Ok(());
+    }
     let count = args.count.unwrap_or(total.saturating_sub(args.first));
     let runs = args.first..(args.first + count);
     if runs.end > total || runs.is_empty() {
         bail!("runs {}..{} are not within the campaign's {total} runs", runs.start, runs.end);
+    }
+    if args.print_fingerprint {
+        println!("{}", serde_json::to_string(&table::Fingerprint::of(&c.path, &c.system, &runs)?)?);
+        return Ok(());
     }
     let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let stem = args.campaign.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "campaign".into());
