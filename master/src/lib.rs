@@ -25,6 +25,41 @@ pub use cosim::{capture, fmu, record, schedule, source, system};
 use anyhow::{Context, Result};
 use std::path::{Path, PathBuf};
 
+/// Write `bytes` to a temporary file beside `path`, then rename it over
+/// `path`: a reader (or a crash, or a full disk) never leaves half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
+    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
+    if let Err(e) = written {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e).with_context(|| format!("{}: cannot write", path.display()));
+    }
+    Ok(())
+}
+
+/// Draw figures with `draw` into a fresh folder inside `out`, then move
+/// each into `out`: every figure is whole or absent.
+pub fn figures_into(out: &Path, draw: impl FnOnce(&Path) -> Result<Vec<PathBuf>>) -> Result<Vec<PathBuf>> {
+    let tmp = out.join(".figures.tmp");
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
+    let moved = draw(&tmp).and_then(|drawn| {
+        let mut files = Vec::new();
+        for p in std::fs::read_dir(&tmp)? {
+            let p = p?.path();
+            let to = out.join(p.file_name().expect("a file in the folder"));
+            std::fs::rename(&p, &to).with_context(|| format!("{}: cannot write", to.display()))?;
+            if drawn.contains(&p) {
+                files.push(to);
+            }
+        }
+        files.sort_by_key(|f| drawn.iter().position(|d| d.file_name() == f.file_name()));
+        Ok(files)
+    });
+    let _ = std::fs::remove_dir_all(&tmp);
+    moved
+}
+
 /// What `run` leaves on disk.
 pub struct RunFiles {
     pub csv: PathBuf,
@@ -63,14 +98,13 @@ pub fn run_system(
     drop(sink);
     let summary = summary::summarize(&system_file.display().to_string(), &outcome);
     let summary_path = out.join("summary.json");
-    std::fs::write(&summary_path, serde_json::to_string_pretty(&summary)? + "\n")
-        .with_context(|| format!("{}: cannot write", summary_path.display()))?;
+    write_atomic(&summary_path, (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
     let mut files = RunFiles { csv, summary: summary_path, plots: Vec::new() };
     if let Some(e) = outcome.error {
         return Err(anyhow::Error::from(e).context(format!("run stopped at t = {} s; {} rows kept in {}", outcome.t_end, rows, files.csv.display())));
     }
     if plots {
-        files.plots = plots::write_all(out, &outcome)?;
+        files.plots = figures_into(out, |dir| plots::write_all(dir, &outcome))?;
     }
     Ok((summary, files))
 }

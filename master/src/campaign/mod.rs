@@ -291,22 +291,13 @@ pub fn run_resumable(c: &Campaign, out: &Path, runs: Range<usize>, workers: usiz
     }
     let summary = report::summarize(&c.path.display().to_string(), c.seed, c.draws, &drawn, &level_columns(c), &rows);
     let json = out.join("summary.json");
-    table::write_atomic(&json, (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    crate::write_atomic(&json, (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
     let mut files = vec![csv, json];
     if plots {
         let mut levels: Vec<Option<Vec<f64>>> =
             c.entries.iter().map(|e| if let Dist::Values(v) = &e.dist { Some(v.clone()) } else { None }).collect();
         levels.resize(drawn.len(), None);
-        // drawn in a folder of their own, then moved in: whole or not at all
-        let tmp = out.join(".plots.tmp");
-        let _ = std::fs::remove_dir_all(&tmp);
-        std::fs::create_dir_all(&tmp).with_context(|| format!("{}: cannot create", tmp.display()))?;
-        for p in report::plots(&tmp, &drawn, &levels, &rows)? {
-            let to = out.join(p.file_name().expect("a plot file"));
-            std::fs::rename(&p, &to).with_context(|| format!("{}: cannot write", to.display()))?;
-            files.push(to);
-        }
-        let _ = std::fs::remove_dir_all(&tmp);
+        files.extend(crate::figures_into(out, |dir| report::plots(dir, &drawn, &levels, &rows))?);
     }
     Ok(Written { rows, kept, summary, files })
 }

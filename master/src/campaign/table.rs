@@ -10,6 +10,7 @@
 //! runs), so that `--resume` refuses a folder of another campaign.
 
 use super::report::{header, Row, ESTIMATES};
+use crate::write_atomic;
 use anyhow::{bail, Context, Result};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -225,16 +226,4 @@ impl Fingerprint {
         }
         Ok(())
     }
-}
-
-/// Write `bytes` to a temporary file beside `path`, then rename it over
-/// `path`: a reader (or a crash) never sees half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
-    let written = std::fs::write(&tmp, bytes).and_then(|()| std::fs::rename(&tmp, path));
-    if let Err(e) = written {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e).with_context(|| format!("{}: cannot write", path.display()));
-    }
-    Ok(())
 }
