@@ -27,6 +27,8 @@ pub struct Ended {
     /// Real parameters of every instance after initialization, by
     /// `instance.name` (the "true values" for the summary).
     pub parameters: BTreeMap<String, f64>,
+    /// The communication points at which events were applied.
+    pub event_times: Vec<f64>,
 }
 
 /// A run with its rows in memory: what [`run`] returns.
@@ -37,6 +39,8 @@ pub struct Outcome {
     pub steps: usize,
     pub error: Option<Error>,
     pub parameters: BTreeMap<String, f64>,
+    /// The communication points at which events were applied.
+    pub event_times: Vec<f64>,
 }
 
 /// The column names of a system's rows: `time`, then `instance.variable`
@@ -216,8 +220,8 @@ pub fn run(sys: &mut System, sink: Option<&mut dyn Recorder>, progress: Option<&
         Some(sink) => run_with(sys, &mut (&mut trace, sink), progress)?,
         None => run_with(sys, &mut trace, progress)?,
     };
-    let Ended { stopped_by_condition, t_end, steps, error, parameters } = ended;
-    Ok(Outcome { trace, stopped_by_condition, t_end, steps, error, parameters })
+    let Ended { stopped_by_condition, t_end, steps, error, parameters, event_times } = ended;
+    Ok(Outcome { trace, stopped_by_condition, t_end, steps, error, parameters, event_times })
 }
 
 /// The stepping loop, the one every run goes through: initialize, then at
@@ -236,12 +240,14 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
     let mut row = vec![0.0; n_columns];
     let (h, t0) = (sys.step, sys.start_time);
     let n_max = ((sys.stop_time - t0) / h).round() as usize;
-    let ended = |stopped, t_end, steps, error| Ended {
+    let mut event_times = Vec::new();
+    let ended = |stopped, t_end, steps, error, event_times: &Vec<f64>| Ended {
         stopped_by_condition: stopped,
         t_end,
         steps,
         error,
         parameters: parameters.clone(),
+        event_times: event_times.clone(),
     };
     let mut next_event = 0;
     let clock = Clock::new(t0, h);
@@ -253,6 +259,7 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
             while let Some(e) = sys.events.get(next_event).filter(|e| system_format::is_due(e.time, t)) {
                 apply(&mut sys.fmus, e)?;
                 next_event += 1;
+                event_times.push(t_decimal);
             }
             transfer(sys, &batches, &mut real, &mut int)?;
             read_row(sys, &groups, &mut row, &mut real, &mut int)?;
@@ -271,7 +278,7 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
             Ok(stop) => stop,
             Err(e) => {
                 recorder.flush()?;
-                return Ok(ended(false, t_decimal, k, Some(e)));
+                return Ok(ended(false, t_decimal, k, Some(e), &event_times));
             }
         };
         recorder.row(&row)?;
@@ -280,12 +287,12 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
             for f in &mut sys.fmus {
                 f.terminate();
             }
-            return Ok(ended(stop, t_decimal, k, None));
+            return Ok(ended(stop, t_decimal, k, None, &event_times));
         }
         for f in &mut sys.fmus {
             if let Err(e) = f.do_step(t, h) {
                 recorder.flush()?;
-                return Ok(ended(false, t_decimal, k, Some(e)));
+                return Ok(ended(false, t_decimal, k, Some(e), &event_times));
             }
         }
         if let Some(p) = progress {
@@ -296,7 +303,7 @@ pub fn run_with(sys: &mut System, recorder: &mut dyn Recorder, progress: Option<
         if INTERRUPTED.load(Ordering::Relaxed) {
             recorder.flush()?;
             let t_next = clock.time(k + 1);
-            return Ok(ended(false, t_next, k + 1, Some(Error::Interrupted { t: t_next })));
+            return Ok(ended(false, t_next, k + 1, Some(Error::Interrupted { t: t_next }), &event_times));
         }
     }
     unreachable!("the loop returns at k = n_max")

@@ -1,9 +1,11 @@
-//! The mission summary: completion, way-points, tracking errors, command
-//! peaks, final estimates beside the true values. Columns are found by the
-//! spec's variable names (`*.x_d`, `*.tau_X`, `*.m_x_hat`, ...).
+//! The mission summary: completion, way-points, tracking errors (also
+//! before and after the run's first event), command peaks, each thruster's
+//! peak thrust, final estimates beside the true values. Columns are found
+//! by the models' variable names (`*.x_d`, `*.tau_X`, `*.thrust_1`, ...).
 
 use cosim::Outcome;
 use fmu_autopilot::fmu::{COMMANDS, ESTIMATES, ESTIMATED_PLANT_PARAMETERS};
+use fmu_thrusters::fmu::THRUSTS;
 use crate::record::Trace;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -42,6 +44,21 @@ pub struct Summary {
     pub heading_error: Option<Stats>,
     pub max_abs_tau: BTreeMap<String, f64>,
     pub estimates: Vec<Estimate>,
+    /// The tracking error before and after the first event (a thruster
+    /// failing, a current stepping on), for a run with events.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub event: Option<EventSplit>,
+    /// The largest |thrust| of each thruster (N), for a run with thrusters.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub peak_thrust: BTreeMap<String, f64>,
+}
+
+#[derive(Serialize, Debug)]
+pub struct EventSplit {
+    /// The communication point of the first event (s).
+    pub time: f64,
+    pub tracking_error_before: Option<Stats>,
+    pub tracking_error_after: Option<Stats>,
 }
 
 fn stats(values: impl Iterator<Item = f64>) -> Option<Stats> {
@@ -83,21 +100,28 @@ pub fn summarize(system: &str, o: &Outcome) -> Summary {
             waypoint_times.push((last as usize, o.t_end));
         }
     }
+    let mut event = o.event_times.first().map(|&time| EventSplit { time, tracking_error_before: None, tracking_error_after: None });
     let (tracking_error, heading_error) = match (position_columns(t), t.column_ending("x_d")) {
         (Some([x, y, z, psi]), Some(xd)) => {
             let (yd, zd, psid) = (xd + 1, xd + 2, xd + 3); // x_d y_d z_d psi_d are adjacent outputs
             let named = |i: usize, n: &str| t.columns[i].ends_with(n);
             if named(yd, "y_d") && named(zd, "z_d") && named(psid, "psi_d") {
-                (
-                    stats(t.rows.iter().map(|r| ((r[x] - r[xd]).powi(2) + (r[y] - r[yd]).powi(2) + (r[z] - r[zd]).powi(2)).sqrt())),
-                    stats(t.rows.iter().map(|r| wrap(r[psi] - r[psid]))),
-                )
+                let distance = |r: &Vec<f64>| ((r[x] - r[xd]).powi(2) + (r[y] - r[yd]).powi(2) + (r[z] - r[zd]).powi(2)).sqrt();
+                if let Some(e) = &mut event {
+                    e.tracking_error_before = stats(t.rows.iter().filter(|r| r[0] < e.time).map(distance));
+                    e.tracking_error_after = stats(t.rows.iter().filter(|r| r[0] >= e.time).map(distance));
+                }
+                (stats(t.rows.iter().map(distance)), stats(t.rows.iter().map(|r| wrap(r[psi] - r[psid]))))
             } else {
                 (None, None)
             }
         }
         _ => (None, None),
     };
+    let peak_thrust = THRUSTS
+        .iter()
+        .filter_map(|name| Some((name.to_string(), stats(t.series(t.column_ending(name)?))?.max)))
+        .collect();
     let mut max_abs_tau = BTreeMap::new();
     for dof in COMMANDS {
         if let Some(c) = t.column_ending(dof) {
@@ -132,6 +156,8 @@ pub fn summarize(system: &str, o: &Outcome) -> Summary {
         heading_error,
         max_abs_tau,
         estimates,
+        event,
+        peak_thrust,
     }
 }
 
@@ -158,8 +184,16 @@ impl Summary {
         if let Some(e) = self.heading_error {
             let _ = writeln!(s, "heading error: rms {:.4} rad, max {:.4} rad", e.rms, e.max);
         }
+        if let Some(e) = &self.event {
+            let part = |s: &Option<Stats>| s.map_or("-".into(), |s| format!("rms {:.4} m, max {:.4} m", s.rms, s.max));
+            let _ = writeln!(s, "  before the event at t = {} s: {}", e.time, part(&e.tracking_error_before));
+            let _ = writeln!(s, "  from the event on: {}", part(&e.tracking_error_after));
+        }
         for (k, v) in &self.max_abs_tau {
             let _ = writeln!(s, "max |{k}| = {v:.3}");
+        }
+        for (k, v) in &self.peak_thrust {
+            let _ = writeln!(s, "peak |{k}| = {v:.3} N");
         }
         for e in &self.estimates {
             let truth = e.true_value.map_or("?".into(), |v| format!("{v}"));

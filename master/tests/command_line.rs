@@ -144,8 +144,9 @@ fn every_option_of_every_subcommand_has_help_text() {
     assert!(String::from_utf8_lossy(&r.stdout).contains("Without it every input keeps its start"));
 }
 
-/// `bench` prints each of its measurements, side by side, with a ratio and
-/// a scaling efficiency that are numbers (one repeat, the small campaign).
+/// `bench` prints each of its measurements, side by side, as numbers (one
+/// repeat, the small campaign). Only their presence is checked: timings
+/// belong to the benchmark, not to a test on a loaded machine.
 #[test]
 fn bench_prints_every_measurement() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
@@ -157,8 +158,13 @@ fn bench_prints_every_measurement() {
         let line = text.lines().find(|l| l.contains(label)).unwrap_or_else(|| panic!("no `{label}` in\n{text}"));
         line.split(label).nth(1).unwrap().split_whitespace().next().unwrap().parse().unwrap()
     };
-    assert!(value("ratio FMI / direct:") > 1.0, "{text}");
-    assert!(value("results.csv every step, summary, figures:") > value("the same without the figures (--no-plots):"), "{text}");
+    for label in [
+        "ratio FMI / direct:",
+        "results.csv every step, summary, figures:",
+        "the same without the figures (--no-plots):",
+        "scaling efficiency",
+    ] {
+        assert!(value(label) > 0.0, "{label} in\n{text}");
+    }
     assert!(text.contains("campaign ") && text.contains("(6 runs)"), "{text}");
-    assert!(value("scaling efficiency") > 0.0, "{text}");
 }

@@ -16,6 +16,7 @@ pub use build::Build;
 
 use fmu_autopilot::fmu::MracAutopilotFmu;
 use fmu_plant::fmu::GannetPlantFmu;
+use fmu_thrusters::fmu::GannetThrustersFmu;
 use model_description::{fmi2, fmi3, osp, Interface};
 use std::fs;
 use std::io::Write;
@@ -66,6 +67,7 @@ pub fn targets() -> Vec<FmuTarget> {
     vec![
         target::<GannetPlantFmu>("gannet-plant-fmu"),
         target::<MracAutopilotFmu>("mrac-autopilot-fmu"),
+        target::<GannetThrustersFmu>("gannet-thrusters-fmu"),
     ]
 }
 

@@ -40,7 +40,7 @@ struct Experiment {
     references: &'static [&'static str],
 }
 
-const EXPERIMENTS: [Experiment; 2] = [
+const EXPERIMENTS: [Experiment; 3] = [
     Experiment {
         model: "GannetPlant",
         description: "60 s of steps in surge force, heave force, yaw moment and the current, \
@@ -58,6 +58,15 @@ const EXPERIMENTS: [Experiment; 2] = [
         step: 0.1,
         tolerance: 1e-10,
         references: &["tau_X", "tau_Z", "tau_N", "x_d", "y_d", "z_d", "psi_d", "m_x_hat", "m_z_hat", "m_N_hat"],
+    },
+    Experiment {
+        model: "GannetThrusters",
+        description: "15 s of steps in the commanded forces and moments and in the healths: a failed stern \
+                      thruster, reduced limits, a command beyond the limits (packaging/references/GannetThrusters_in.csv)",
+        stop_time: 15.0,
+        step: 0.01,
+        tolerance: 1e-10,
+        references: &["tau_X", "tau_Z", "tau_M", "tau_N", "thrust_1", "thrust_2", "thrust_3", "thrust_4", "thrust_5"],
     },
 ];
 
@@ -148,6 +157,7 @@ pub fn compute(targets: &[FmuTarget], out: &Path) -> Result<Vec<References>, Err
         let e = EXPERIMENTS.iter().find(|e| e.model == t.model_identifier).ok_or_else(|| failed(t.model_identifier, "no experiment"))?;
         let stimuli = match e.model {
             "GannetPlant" => include_str!("../references/GannetPlant_in.csv").to_string(),
+            "GannetThrusters" => include_str!("../references/GannetThrusters_in.csv").to_string(),
             _ => autopilot_stimuli(t, e, out, &work)?,
         };
         let stimuli_path = work.join(format!("{}_in.csv", e.model));

@@ -1,4 +1,4 @@
-//! docs/osp.md names every OSP-IS group of both models, as the variable
+//! docs/osp.md names every OSP-IS group of the three models, as the variable
 //! table's `GROUPS` declare them, so the page users read cannot drift from
 //! the files packaging writes.
 
@@ -13,6 +13,7 @@ fn the_osp_page_names_every_group() {
     let page = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../docs/osp.md")).unwrap();
     let mut all = names::<fmu_plant::fmu::GannetPlantFmu>();
     all.extend(names::<fmu_autopilot::fmu::MracAutopilotFmu>());
+    all.extend(names::<fmu_thrusters::fmu::GannetThrustersFmu>());
     assert!(all.len() >= 10, "{all:?}");
     for name in all {
         assert!(page.contains(&format!("`{name}`")), "docs/osp.md does not name group `{name}`");

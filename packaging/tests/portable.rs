@@ -67,7 +67,7 @@ fn every_packed_linux_binary_needs_at_most_glibc_2_17_and_only_glibc() {
             checked += 1;
         }
     }
-    assert_eq!(checked, 4);
+    assert_eq!(checked, 2 * packaging::targets().len(), "one FMI 2.0 and one FMI 3.0 archive per model");
 }
 
 #[test]

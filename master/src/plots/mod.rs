@@ -11,6 +11,7 @@ use crate::record::Trace;
 use anyhow::{anyhow, Result};
 use cosim::Outcome;
 use fmu_autopilot::fmu::{ESTIMATES, ESTIMATED_PLANT_PARAMETERS};
+use fmu_thrusters::fmu::THRUSTS;
 use model_description::{Access, Interface};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -209,14 +210,45 @@ fn arrivals(t: &Trace) -> Result<Vec<(f64, String)>> {
     Ok(out)
 }
 
-/// Write the five figures into `dir`, each as SVG and PNG; returns the
-/// SVG paths (each PNG sits beside its SVG).
+type Figure<'a> = Box<dyn FnOnce() -> Result<PathBuf> + Send + 'a>;
+
+/// Fig. 10, for a run with thrusters: each thruster's thrust against its
+/// limits (±T_max_i), the events marked.
+fn thrust_figure<'a>(dir: &'a Path, o: &'a Outcome) -> Result<Option<Figure<'a>>> {
+    let t = &o.trace;
+    if t.column_ending(THRUSTS[0]).is_none() {
+        return Ok(None);
+    }
+    let mut panels = Vec::new();
+    for (i, name) in THRUSTS.iter().enumerate() {
+        let mut panel = Panel::new(format!("{name} (N)"), vec![(col(t, name)?, VEHICLE, false)]);
+        let limit = format!("T_max_{}", i + 1);
+        if let Some((_, v)) = o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(limit.as_str())) {
+            panel.levels.push((*v, format!("±{limit} = {v} N")));
+            panel.levels.push((-*v, String::new()));
+        }
+        panel.marks = o.event_times.iter().map(|e| (*e, format!("event at {e} s"))).collect();
+        panels.push(panel);
+    }
+    Ok(Some(Box::new(move || {
+        let p = dir.join("fig10_thrust.svg");
+        let entries = [
+            Entry { label: "thrust", colour: VEHICLE, dashed: false },
+            Entry { label: "limit", colour: REFERENCE, dashed: true },
+            Entry { label: "event", colour: MARK, dashed: true },
+        ];
+        time_figure(&p, "Fig. 10 (not in the paper): each thruster's thrust within its limits", &entries, t, &panels)?;
+        Ok(p)
+    })))
+}
+
+/// Write the five figures (six with thrusters) into `dir`, each as SVG and
+/// PNG; returns the SVG paths (each PNG sits beside its SVG).
 pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
     let t = &o.trace;
     let both = [Entry { label: "vehicle", colour: VEHICLE, dashed: false }, Entry { label: "reference", colour: REFERENCE, dashed: true }];
     // each figure is drawn on a thread of its own: rendering the PNGs is
     // most of a run's time, and the figures share nothing but the trace
-    type Figure<'a> = Box<dyn FnOnce() -> Result<PathBuf> + Send + 'a>;
     let mut figures: Vec<Figure<'_>> = Vec::new();
 
     figures.push(Box::new(|| {
@@ -288,6 +320,10 @@ pub fn write_all(dir: &Path, o: &Outcome) -> Result<Vec<PathBuf>> {
         time_figure(&p, "Fig. 9 (not in the paper): the tracking error, way-point arrivals marked", &entries, &te, &panels)?;
         Ok(p)
     }));
+
+    if let Some(f) = thrust_figure(dir, o)? {
+        figures.push(f);
+    }
 
     std::thread::scope(|scope| {
         let handles: Vec<_> = figures.into_iter().map(|f| scope.spawn(f)).collect();
