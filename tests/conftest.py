@@ -11,6 +11,10 @@ from helpers import ROOT, Log
 DIST = pathlib.Path(os.environ.get("GANNET_DIST", ROOT / "dist"))
 PLANT_FMU = DIST / "GannetPlant.fmu"
 AUTOPILOT_FMU = DIST / "MracAutopilot.fmu"
+THRUSTERS_FMU = DIST / "GannetThrusters.fmu"
+# Every model packaging ships (test_validators checks dist/ against it):
+# the suites that run over every FMU take their list from here.
+MODELS = ["GannetPlant", "MracAutopilot", "GannetThrusters"]
 
 
 def require(path: pathlib.Path) -> pathlib.Path:
@@ -43,6 +47,17 @@ def autopilot_fmu() -> pathlib.Path:
 @pytest.fixture(scope="session")
 def autopilot_dir(autopilot_fmu, tmp_path_factory) -> pathlib.Path:
     return pathlib.Path(extract(str(autopilot_fmu), str(tmp_path_factory.mktemp("autopilot"))))
+
+
+@pytest.fixture(scope="session")
+def thrusters_dir(tmp_path_factory) -> pathlib.Path:
+    return pathlib.Path(extract(str(require(THRUSTERS_FMU)), str(tmp_path_factory.mktemp("thrusters"))))
+
+
+@pytest.fixture(scope="session")
+def model_dirs(plant_dir, autopilot_dir, thrusters_dir):
+    """Each model's FMI 2.0 archive, unzipped, by model name."""
+    return {"GannetPlant": plant_dir, "MracAutopilot": autopilot_dir, "GannetThrusters": thrusters_dir}
 
 
 def pytest_configure(config):

@@ -154,3 +154,38 @@ def test_libcosim_plays_the_current_step_scenario_as_the_rust_master_does(osp_fo
         assert response[t][0] > 0 and abs(response[t][0] - rust_response[t][0]) < 1e-12, (t, response[t], rust_response[t])
     # later the command delay of libcosim's transfer order shapes the response a little
     assert gap < 5e-3 * size, (gap, size)
+
+
+def test_libcosim_flies_the_thruster_failure_on_the_rust_masters_schedule(tmp_path):
+    """Three FMUs in libcosim: dist/OspSystemStructure-thrusters.xml (the
+    commands and the delivered force group to group), stern thruster 1
+    failed at 200 s by the scenario dist/scenarios/thruster_failure.json.
+    The way-point schedule is the Rust master's (missions/thruster-failure.toml)
+    within a step, and the final position within a few centimetres (the
+    transfer order's one-step lag, as in the paper mission)."""
+    log_output_level(CosimLogLevel.ERROR)
+    d = tmp_path / "osp"
+    d.mkdir()
+    for f in ["OspSystemStructure-thrusters.xml", "GannetPlant.fmu", "MracAutopilot.fmu", "GannetThrusters.fmu",
+              "GannetPlant_OspModelDescription.xml", "MracAutopilot_OspModelDescription.xml",
+              "GannetThrusters_OspModelDescription.xml"]:
+        shutil.copy(DIST / f, d / f)
+    rust_times, rust_complete, rust_track = rust_run(tmp_path / "rust", "thruster-failure.toml")
+    execution = CosimExecution.from_osp_config_file(str(d / "OspSystemStructure-thrusters.xml"))
+    assert execution.num_slaves() == 3
+    manager = CosimManipulator.create_scenario_manager()
+    assert execution.add_manipulator(manager)
+    assert execution.load_scenario(manager, str(DIST / "scenarios" / "thruster_failure.json"))
+    slaves = {s.name.decode(): s.index for s in execution.slave_infos()}
+    thr = slaves["thrusters"]
+    tvr = {v.name.decode(): v.reference for v in execution.slave_variables(thr)}
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer)
+    times, complete, track = run(execution)
+    assert observer.last_real_values(thr, [tvr["thrust_1"]])[0] == 0.0, "thruster 1 failed"
+    assert len(times) == len(rust_times) - 1, (times, rust_times)
+    for a, b in zip(times + [complete], rust_times):
+        assert abs(a - b) <= H + 1e-9, (times, rust_times)
+    gap = max(abs(a - b) for a, b in zip(track[complete], rust_track[rust_complete]))
+    print(f"thruster failure: libcosim {complete} s, Rust {rust_complete} s, final positions {gap:.2e} m apart")
+    assert gap < 0.05

@@ -16,7 +16,7 @@ import pytest
 from fmpy import read_model_description
 from fmpy.cross_check import validate_result
 
-from conftest import DIST, require
+from conftest import DIST, MODELS, require
 from helpers import ROOT
 
 sys.path.insert(0, str(ROOT / "scripts"))
@@ -24,7 +24,7 @@ import cross_check  # noqa: E402  (the importers' runs, shared with the cross-ch
 
 SCHEMA = ROOT / "tests" / "schemas" / "fmi-ls-ref-manifest-subset.xsd"
 LS_REF = "extra/org.fmi-standard.fmi-ls-ref"
-ARCHIVES = ["GannetPlant.fmu", "GannetPlant-fmi3.fmu", "MracAutopilot.fmu", "MracAutopilot-fmi3.fmu"]
+ARCHIVES = [f"{m}{s}.fmu" for m in MODELS for s in ["", "-fmi3"]]
 FMI_LS = "{http://fmi-standard.org/fmi-ls-manifest}"
 
 

@@ -148,3 +148,19 @@ def test_example_runs_the_uncertain_vehicle_mission(tmp_path):
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "mission complete" in r.stdout and out.stat().st_size > 10_000, r.stdout
+
+
+def test_the_three_fmu_ssp_archive_validates_and_connects_the_thrusters(tmp_path):
+    import zipfile
+    import fmpy
+    xsd = pathlib.Path(fmpy.__file__).parent / "ssp" / "schema" / "SystemStructureDescription.xsd"
+    ssd = tmp_path / "SystemStructure.ssd"
+    with zipfile.ZipFile(ROOT / "dist" / "PaperThrustersMission.ssp") as z:
+        ssd.write_bytes(z.read("SystemStructure.ssd"))
+        assert {"resources/GannetPlant.fmu", "resources/MracAutopilot.fmu", "resources/GannetThrusters.fmu"} <= set(z.namelist())
+    r = subprocess.run(["xmllint", "--noout", "--schema", str(xsd), str(ssd)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    text = ssd.read_text()
+    # 12 measurements, 3 commands, 6 delivered forces and moments
+    assert text.count("<ssd:Connection ") == 21
+    assert 'startElement="thrusters" startConnector="tau_X" endElement="plant" endConnector="tau_X"' in text

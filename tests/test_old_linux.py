@@ -16,7 +16,7 @@ import subprocess
 
 import pytest
 
-from conftest import DIST, require
+from conftest import DIST, MODELS, require
 from helpers import ROOT
 
 OLD_ROOT = pathlib.Path(os.environ.get("GANNET_OLD_LINUX_ROOT",
@@ -28,7 +28,7 @@ OLD_FMPY = "fmpy==0.3.21"
 RECIPE = f"bullseye minbase, python3-venv, {OLD_FMPY}"
 HOST_CA = pathlib.Path("/etc/ssl/certs/ca-certificates.crt")
 SIMULATE_EACH = ROOT / "tests" / "old_linux" / "simulate_each.py"
-FMI2_ARCHIVES = ["GannetPlant.fmu", "MracAutopilot.fmu"]
+FMI2_ARCHIVES = [f"{m}.fmu" for m in MODELS]
 
 
 def chroot(root, script, timeout=600):

@@ -18,12 +18,11 @@ from fmpy import read_model_description
 from libcosimpy.CosimExecution import CosimExecution
 from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
 
-from conftest import DIST, require
+from conftest import DIST, MODELS, require
 from helpers import ROOT
 
 SCHEMA = ROOT / "tests" / "schemas" / "osp-model-description-subset.xsd"
 NS = "{https://open-simulation-platform.com/OspModelDescription/1.0.1}"
-MODELS = ["GannetPlant", "MracAutopilot"]
 LEAVES = {"Force", "Torque", "LinearVelocity", "AngularVelocity", "LinearDisplacement", "AngularDisplacement"}
 
 

@@ -13,15 +13,15 @@ import pytest
 from fmpy import read_model_description
 from fmpy.fmi2 import FMU2Slave
 
-from conftest import DIST, require
+from conftest import DIST, MODELS, require
 from helpers import Log, Slave, status_of
 
-FMUS = ["GannetPlant", "MracAutopilot"]
+FMUS = MODELS
 
 
 @pytest.fixture(params=FMUS)
-def fmu_dir(request, plant_dir, autopilot_dir):
-    return {"GannetPlant": plant_dir, "MracAutopilot": autopilot_dir}[request.param]
+def fmu_dir(request, model_dirs):
+    return model_dirs[request.param]
 
 
 def xml_of(fmu_dir):
@@ -49,7 +49,7 @@ def test_pitfall_1_guid_checked_at_instantiation_and_unique(fmu_dir):
         wrong.instantiate(callbacks=log.functions)
     assert "does not match this FMU's" in log.last()
     guids = {read_model_description(str(require(DIST / f"{n}.fmu"))).guid for n in FMUS}
-    assert len(guids) == 2
+    assert len(guids) == len(FMUS)
 
 
 def test_pitfall_2_inputs_have_a_start_and_no_initial(fmu_dir):
@@ -96,6 +96,9 @@ def test_pitfall_4_model_structure_outputs_initial_unknowns_dependencies(fmu_dir
     s = Slave(fmu_dir).start()
     s.step(0.01)
     inputs = [v.get("name") for v in variables if v.get("causality") == "input"]
+    # an input with a declared range is moved within it
+    ranges = {v.get("name"): (list(v)[0].get("min"), list(v)[0].get("max") and float(list(v)[0].get("max")))
+              for v in variables if list(v)[0].get("max") is not None}
     for u in root.find("ModelStructure/Outputs"):
         out = index[int(u.get("index"))]
         if list(out)[0].tag != "Real":
@@ -106,7 +109,8 @@ def test_pitfall_4_model_structure_outputs_initial_unknowns_dependencies(fmu_dir
             if name in deps:
                 continue
             old = s.get(name)[0]
-            s.set(**{name: old + 0.37})
+            top = ranges.get(name, (None, None))[1]
+            s.set(**{name: old - 0.37 if top is not None and old + 0.37 > top else old + 0.37})
             assert s.get(out.get("name"))[0] == before, f"{out.get('name')} depends on {name} but does not say so"
             s.set(**{name: old})
     s.free()
@@ -146,11 +150,16 @@ def test_pitfall_7_resource_location_percent_encoded_or_null(fmu_dir, tmp_path):
 def run_alone(fmu_dir, name, seed, steps=300):
     s = Slave(fmu_dir, name=name).start()
     rng = np.random.default_rng(seed)
-    inputs = [v.name for v in s.md.modelVariables if v.causality == "input"]
+    variables = [v for v in s.md.modelVariables if v.causality == "input"]
+    inputs = [v.name for v in variables]
+    # random inputs, within each input's declared range
+    low = [float(v.min) if v.min is not None else -np.inf for v in variables]
+    high = [float(v.max) if v.max is not None else np.inf for v in variables]
     outputs = [v.name for v in s.md.modelVariables if v.causality == "output" and v.type == "Real"]
     trace = []
     for _ in range(steps):
-        s.set(**{n: float(x) for n, x in zip(inputs, rng.normal(0, 2, len(inputs)))})
+        x = np.clip(rng.normal(0, 2, len(inputs)), low, high)
+        s.set(**{n: float(v) for n, v in zip(inputs, x)})
         s.step(0.01)
         trace.append(s.get(*outputs))
     s.free()

@@ -18,7 +18,7 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import DIST, require
+from conftest import DIST, MODELS, require
 from helpers import ROOT
 from test_validators import FMI2_FUNCTIONS, fmi3_functions
 
@@ -95,12 +95,12 @@ def test_unknown_folders_our_own_folder_and_unknown_models_are_refused(tmp_path,
 def test_valid_binaries_are_merged_under_one_model_description(tmp_path):
     merge = tmp_path / "merge"
     for platform in ZIG_TARGET:
-        for model in ("GannetPlant", "MracAutopilot"):
+        for model in MODELS:
             stub_library(merge / platform / f"{model}.{EXTENSION[platform]}", platform, functions_of(platform))
     out = tmp_path / "out"
     r = pack(merge, out)
     assert r.returncode == 0, r.stderr
-    for model in ("GannetPlant", "MracAutopilot"):
+    for model in MODELS:
         for suffix, platforms in [("", ["linux64", "win64", "darwin64"]),
                                   ("-fmi3", ["x86_64-linux", "aarch64-linux", "x86_64-windows", "x86_64-darwin", "aarch64-darwin"])]:
             fmu = out / f"{model}{suffix}.fmu"

@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 
 import fuzz_calls
-from conftest import AUTOPILOT_FMU, DIST, PLANT_FMU, require
+from conftest import AUTOPILOT_FMU, DIST, MODELS, PLANT_FMU, require
 from helpers import ROOT, Slave, master_binary, real_names, status_of
 
-FMUS = ["GannetPlant", "MracAutopilot"]
+FMUS = MODELS
 
 
-@pytest.mark.parametrize("name,seed", [("GannetPlant", 11), ("MracAutopilot", 12)])
+@pytest.mark.parametrize("name,seed", [(m, 11 + k) for k, m in enumerate(MODELS)])
 def test_random_call_sequences_half_a_million_each(name, seed):
     f = fuzz_calls.run(str(require(DIST / f"{name}.fmu")), 500_000, seed)
     print(f"{name}: {sum(f.calls.values())} calls, statuses {dict(f.statuses)}, {f.good_steps} steps")
@@ -73,8 +73,8 @@ def rss_kib():
 
 
 @pytest.mark.parametrize("name", FMUS)
-def test_instantiating_and_freeing_100000_instances_leaves_memory_flat(name, plant_dir, autopilot_dir):
-    d = {"GannetPlant": plant_dir, "MracAutopilot": autopilot_dir}[name]
+def test_instantiating_and_freeing_100000_instances_leaves_memory_flat(name, model_dirs):
+    d = model_dirs[name]
     s = Slave(d)  # keeps the library loaded, provides the logger
     lib = s.fmu.dll
     lib.fmi2Instantiate.restype = ctypes.c_void_p

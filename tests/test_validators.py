@@ -11,9 +11,8 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.validation import validate_fmu
 
-from conftest import DIST, require
+from conftest import DIST, MODELS, require
 
-MODELS = ["GannetPlant", "MracAutopilot"]
 # archive file stem -> (model identifier, FMI major version)
 FMUS = {f"{m}{suffix}": (m, v) for m in MODELS for suffix, v in [("", 2), ("-fmi3", 3)]}
 PLATFORM = {2: "linux64", 3: "x86_64-linux"}
@@ -128,5 +127,10 @@ def test_the_plant_carries_model_exchange_with_12_states_in_both_standards():
         states = [d.variable.derivative.name for d in md.derivatives]
         assert states == ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]
         assert md.numberOfEventIndicators in (0, None)
-    for stem in ["MracAutopilot", "MracAutopilot-fmi3"]:
+    for stem in [f"{m}{s}" for m in MODELS if m != "GannetPlant" for s in ["", "-fmi3"]]:
         assert read_model_description(str(DIST / f"{stem}.fmu")).modelExchange is None
+
+
+def test_dist_holds_exactly_the_models_the_suites_run_over():
+    stems = {p.stem for p in DIST.glob("*.fmu")}
+    assert stems == {f"{m}{s}" for m in MODELS for s in ["", "-fmi3"]}

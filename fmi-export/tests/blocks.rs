@@ -31,7 +31,7 @@ const TABLE: &[V] = &[
     V::real_input("u1", 1, None, "", |m| m.u[0], |m, v| m.u[0] = v),
     V::real_input("u2", 2, None, "", |m| m.u[1], |m, v| m.u[1] = v),
     V::real_input("u3", 3, None, "", |m| m.u[2], |m, v| m.u[2] = v),
-    V::real_input("u4", 4, None, "", |m| m.u[3], |m, v| m.u[3] = v),
+    V::real_input("u4", 4, None, "", |m| m.u[3], |m, v| m.u[3] = v).range(-100.0, 100.0),
     V::real_output("y1", 10, None, "", |m| m.y[0]).output_deps(Deps::On(&["u1"])),
     V::real_output("y2", 11, None, "", |m| m.y[1]).output_deps(Deps::On(&["u2"])),
     V::real_output("y3", 12, None, "", |m| m.y[2]).output_deps(Deps::On(&["u3"])),
@@ -158,4 +158,14 @@ fn a_value_that_is_not_finite_in_a_run_is_named() {
     let mut out = [0.0; 3];
     let e = inst.get_real(&[10, 11, 12], &mut out).unwrap_err();
     assert!(e.message.contains("output `y1` = NaN"), "{}", e.message);
+}
+
+#[test]
+fn a_value_outside_its_range_is_refused_and_changes_nothing() {
+    let mut inst = stepping();
+    inst.set_real(&[1, 2, 3, 4], &[1.0, 2.0, 3.0, 4.0]).unwrap();
+    let e = inst.set_real(&[1, 4], &[5.0, 150.0]).unwrap_err();
+    assert!(e.message.contains("value 150 for `u4` is outside its range [-100, 100]; refused"), "{}", e.message);
+    assert_eq!(inst.model().u, [1.0, 2.0, 3.0, 4.0]);
+    inst.set_real(&[4], &[-100.0]).unwrap();
 }

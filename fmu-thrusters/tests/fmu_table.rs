@@ -34,3 +34,13 @@ fn forty_parameters_and_the_time_constant() {
     let params = GannetThrustersFmu::VARIABLES.iter().filter(|v| v.causality == Causality::Parameter).count();
     assert_eq!(params, 41);
 }
+
+#[test]
+fn healths_are_fractions_in_the_table_and_the_description() {
+    for v in GannetThrustersFmu::VARIABLES.iter().filter(|v| v.name.starts_with("health_")) {
+        assert_eq!(v.range, Some((0.0, 1.0)), "{}", v.name);
+    }
+    let xml = model_description::fmi2::model_description_xml::<GannetThrustersFmu>(fmi_export::fmi2::CAPABILITIES, "test").unwrap();
+    let line = xml.lines().skip_while(|l| !l.contains("name=\"health_3\"")).nth(1).unwrap();
+    assert!(line.contains("min=\"0.0\"") && line.contains("max=\"1.0\""), "{line}");
+}

@@ -119,3 +119,29 @@ fn campaign_file_errors_name_the_line_and_column() {
         assert!(err.contains(want), "expected `{want}` in: {err}");
     }
 }
+
+/// `event.N.time` moves the system file's N-th event: each level its own
+/// run, a time outside the run a failed row that says so, an event the
+/// mission lacks refused before any run.
+#[test]
+fn an_event_time_can_be_varied() {
+    let system = format!("{}\n[[event]]\ntime = 10.0\nset = {{ \"plant.current_N\" = 0.2 }}\n", common::paper());
+    let (path, dir) = common::system_file("event_time", &system);
+    let write = |name: &str, target: &str| {
+        let p = dir.join(name);
+        let text = format!(
+            "[campaign]\nsystem = \"{}\"\ndraws = 1\nseed = 1\nstop_time = 40.0\n\n[[vary]]\nname = \"when\"\ntargets = [\"{target}\"]\nvalues = [5.0, 30.0, 50.0]\n",
+            path.file_name().unwrap().to_string_lossy()
+        );
+        std::fs::write(&p, text).unwrap();
+        master::capture::install(false);
+        Campaign::load(&p).unwrap()
+    };
+    let rows = execute(&write("c1.toml", "event.1.time"), 0..3, 2, None).unwrap();
+    assert!(rows[0].error.is_none() && rows[1].error.is_none());
+    assert_ne!(rows[0].tracking_max, rows[1].tracking_max, "the current steps on at another time");
+    let e = rows[2].error.as_deref().unwrap();
+    assert!(e.contains("event.1.time = 50 s is not within the run [0, 40) s"), "{e}");
+    let e = execute(&write("c2.toml", "event.2.time"), 0..3, 1, None).err().unwrap().to_string();
+    assert!(e.contains("names event 2 but the mission has 1"), "{e}");
+}

@@ -105,6 +105,10 @@ enum Typed {
     Real {
         #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
         unit: Option<&'static str>,
+        #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+        min: Option<String>,
+        #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+        max: Option<String>,
         #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
         start: Option<String>,
         #[serde(rename = "@nominal", skip_serializing_if = "Option::is_none")]
@@ -156,6 +160,8 @@ fn typed<M: Interface>(row: usize, v: &Variable<M>, start: &M) -> Typed {
     match &v.access {
         Access::Real { unit, get, .. } => Typed::Real {
             unit: *unit,
+            min: v.range.map(|r| real_text(r.0)),
+            max: v.range.map(|r| real_text(r.1)),
             start: with_start.then(|| real_text(get(start))),
             nominal: crate::state_of_row::<M>(row).map(|i| real_text(M::STATES[i].nominal)),
             derivative: None,
@@ -220,6 +226,8 @@ pub fn model_description_xml<M: Interface>(
             initial: Some("calculated"),
             typed: Typed::Real {
                 unit: s.derivative_unit::<M>(),
+                min: None,
+                max: None,
                 start: None,
                 nominal: None,
                 derivative: Some(state_row + 1),

@@ -158,6 +158,10 @@ struct Scalar {
     /// For a state derivative: the value reference of its state.
     #[serde(rename = "@derivative", skip_serializing_if = "Option::is_none")]
     derivative: Option<u32>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<String>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<String>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<String>,
     /// Strings carry their start value as a child element.
@@ -218,6 +222,8 @@ fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M, types: &mut Type
         initial: v.initial.map(|i| i.as_str()),
         declared_type: types.declared(v.unit(), nominal),
         derivative: None,
+        min: v.range.map(|r| real_text(r.0)),
+        max: v.range.map(|r| real_text(r.1)),
         start: None,
         start_element: None,
     };
@@ -257,6 +263,8 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
         initial: None,
         declared_type: None,
         derivative: None,
+        min: None,
+        max: None,
         start: None,
         start_element: None,
     };
@@ -274,6 +282,8 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
             initial: Some("calculated"),
             declared_type: types.declared(s.derivative_unit::<M>(), None),
             derivative: Some(state.value_reference),
+            min: None,
+            max: None,
             start: None,
             start_element: None,
         }));

@@ -74,9 +74,17 @@ pub fn check_table<M: Interface>() -> Result<(), TableError> {
             }
         }
         if let Access::Real { get, .. } = v.access {
-            if !get(&M::default()).is_finite() {
+            let start = get(&M::default());
+            if !start.is_finite() {
                 return err(v, "start value is not finite");
             }
+            if let Some((min, max)) = v.range {
+                if !(min.is_finite() && max.is_finite() && min <= max && (min..=max).contains(&start)) {
+                    return err(v, &format!("range [{min}, {max}] is not finite, empty, or without the start {start}"));
+                }
+            }
+        } else if v.range.is_some() {
+            return err(v, "only a Real has a range");
         }
         for (deps, need_output) in [(v.output_deps, true), (v.initial_deps, false)] {
             if let Deps::On(list) = deps {

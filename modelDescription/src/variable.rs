@@ -129,6 +129,9 @@ pub struct Variable<M> {
     pub output_deps: Deps,
     /// For initial unknowns: the knowns they are computed from.
     pub initial_deps: Deps,
+    /// For a Real: the closed range [min, max] of its values (`min` and
+    /// `max` in the description); the FMI layer refuses a value outside.
+    pub range: Option<(f64, f64)>,
 }
 
 impl<M> Variable<M> {
@@ -206,6 +209,7 @@ impl<M> Variable<M> {
             access,
             output_deps: Deps::All,
             initial_deps: Deps::All,
+            range: None,
         }
     }
 
@@ -281,6 +285,12 @@ impl<M> Variable<M> {
     ) -> Self {
         let access = Access::String { get, set: Some(set) };
         Self::row(name, vr, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)
+    }
+
+    /// Give a Real the range [min, max] of its values.
+    pub const fn range(mut self, min: f64, max: f64) -> Self {
+        self.range = Some((min, max));
+        self
     }
 
     /// Make a parameter tunable (settable in step mode).

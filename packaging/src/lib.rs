@@ -174,8 +174,19 @@ pub fn pack_all(lib_dir: &Path, out: &Path, options: &Options) -> Result<Vec<Wri
         written.push(pack(t, bins, out, *standard, &files.archive_entries())?);
     }
     written.extend(references::cross_check_tree(&targets, &refs, out)?);
-    written.extend(mission_files(&targets, &missions.join("paper.toml"), out)?);
-    written.extend(scenario_files(&targets, &[(&missions.join("current-step.toml"), "current_step")], out)?);
+    written.extend(mission_files(&targets, &missions.join("paper.toml"), out, "PaperMission.ssp", "OspSystemStructure.xml")?);
+    written.extend(mission_files(
+        &targets,
+        &missions.join("paper-thrusters.toml"),
+        out,
+        "PaperThrustersMission.ssp",
+        "OspSystemStructure-thrusters.xml",
+    )?);
+    written.extend(scenario_files(
+        &targets,
+        &[(&missions.join("current-step.toml"), "current_step"), (&missions.join("thruster-failure.toml"), "thruster_failure")],
+        out,
+    )?);
     Ok(written)
 }
 
@@ -241,10 +252,11 @@ pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, Er
     Ok(written)
 }
 
-/// The paper mission for other masters: `PaperMission.ssp` (SSP 1.0, the
-/// FMUs inside), `OspSystemStructure.xml` and each FMU's
-/// `<modelName>_OspModelDescription.xml` (beside the FMUs in `out`).
-pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result<Vec<Written>, Error> {
+/// A mission for other masters: `ssp_name` (SSP 1.0, the FMUs inside),
+/// the OSP system structure `osp_name` and each of its FMUs'
+/// `<modelName>_OspModelDescription.xml`, beside the FMUs in `out` (for the
+/// paper mission `PaperMission.ssp` and `OspSystemStructure.xml`).
+pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path, ssp_name: &str, osp_name: &str) -> Result<Vec<Written>, Error> {
     let mission = read_mission(targets, system)?;
     let ssd = systems::ssp::ssd(&mission)?;
     let mut files = vec![("SystemStructure.ssd".to_string(), ssd.into_bytes())];
@@ -253,8 +265,8 @@ pub fn mission_files(targets: &[FmuTarget], system: &Path, out: &Path) -> Result
         let data = fs::read(&fmu).map_err(io(&fmu, "cannot read"))?;
         files.push((format!("resources/{file}"), data));
     }
-    let mut written = vec![write_zip(&out.join("PaperMission.ssp"), &files)?];
-    written.push(write_text(&out.join("OspSystemStructure.xml"), &systems::osp::system_structure(&mission)?)?);
+    let mut written = vec![write_zip(&out.join(ssp_name), &files)?];
+    written.push(write_text(&out.join(osp_name), &systems::osp::system_structure(&mission)?)?);
     for t in targets {
         written.push(write_text(&out.join((t.osp_file_name)()), &(t.osp_model_description)()?)?);
     }

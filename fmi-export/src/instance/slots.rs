@@ -17,6 +17,8 @@ pub(super) struct Slot<M, T> {
     pub(super) settable: PhaseSet,
     /// For a Real in one of the model's [`RealBlock`]s: the block's index.
     pub(super) block: Option<u8>,
+    /// For a Real with a declared range: [min, max].
+    pub(super) range: Option<(f64, f64)>,
     pub(super) get: fn(&M) -> T,
     pub(super) set: Option<fn(&mut M, T)>,
 }
@@ -65,10 +67,10 @@ impl<M> Slots<M> {
             match &v.access {
                 Access::Real { get, set, .. } => {
                     let block = blocks.iter().position(|b| b.holds(vr)).map(|i| i as u8);
-                    put(&mut s.real, vr, Slot { row, settable, block, get: *get, set: *set })
+                    put(&mut s.real, vr, Slot { row, settable, block, range: v.range, get: *get, set: *set })
                 }
-                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, settable, block: None, get: *get, set: *set }),
-                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, settable, block: None, get: *get, set: *set }),
+                Access::Integer { get, set } => put(&mut s.integer, vr, Slot { row, settable, block: None, range: None, get: *get, set: *set }),
+                Access::Boolean { get, set } => put(&mut s.boolean, vr, Slot { row, settable, block: None, range: None, get: *get, set: *set }),
                 Access::String { .. } => put(&mut s.string, vr, (row, settable)),
             }
         }

@@ -207,7 +207,7 @@ impl<M: FmuModel> Instance<M> {
         valid: impl Fn(T) -> bool,
         describe: impl Fn(T) -> String,
     ) -> CallResult {
-        self.check_set(vt, &pick, vrs, values, valid, describe)?;
+        self.check_set(vt, &pick, vrs, values, valid, |_, _, _| true, describe)?;
         let slots = pick(&self.slots);
         for (&vr, &value) in vrs.iter().zip(values) {
             let s = slot(slots, vr).expect("checked above");
@@ -219,7 +219,9 @@ impl<M: FmuModel> Instance<M> {
 
     /// The checks of a set, before anything changes: every value reference
     /// known, settable in this phase, every value valid.
+    /// A Real outside its declared range is refused too (`in_range`).
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn check_set<T: Copy>(
         &self,
         vt: VariableType,
@@ -227,6 +229,7 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[u32],
         values: &[T],
         valid: impl Fn(T) -> bool,
+        in_range: impl Fn(T, f64, f64) -> bool,
         describe: impl Fn(T) -> String,
     ) -> CallResult {
         let slots = pick(&self.slots);
@@ -240,6 +243,12 @@ impl<M: FmuModel> Instance<M> {
                 let name = M::VARIABLES[s.row as usize].name;
                 return Err(Fail::error(format!("value {} for `{name}` is not finite; refused", describe(value))));
             }
+            if let Some((min, max)) = s.range {
+                if !in_range(value, min, max) {
+                    let name = M::VARIABLES[s.row as usize].name;
+                    return Err(Fail::error(format!("value {} for `{name}` is outside its range [{min}, {max}]; refused", describe(value))));
+                }
+            }
         }
         Ok(())
     }
@@ -247,7 +256,7 @@ impl<M: FmuModel> Instance<M> {
     /// As [`Self::set_slots`], with a run of value references inside one
     /// of the model's blocks written as one slice copy.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
-        self.check_set(VariableType::Real, |s| &s.real, vrs, values, |x: f64| x.is_finite(), |x| x.to_string())?;
+        self.check_set(VariableType::Real, |s| &s.real, vrs, values, |x: f64| x.is_finite(), |x, min, max| (min..=max).contains(&x), |x| x.to_string())?;
         let n = vrs.len().min(values.len());
         let mut i = 0;
         while i < n {

@@ -65,8 +65,23 @@ pub struct Args {
 /// Where a target goes and the value a `scale` multiplies.
 #[derive(Clone)]
 struct Target {
-    port: Port,
+    goes: Goes,
     base: Option<f64>,
+}
+
+#[derive(Clone)]
+enum Goes {
+    /// A Real parameter or input, set before the run.
+    Variable(Port),
+    /// The time of the system file's `[[event]]` of this index (from 0):
+    /// `event.N.time` names the N-th, from 1.
+    EventTime(usize),
+}
+
+/// `event.N.time`: the N-th `[[event]]` (from 1), if `t` is of that form.
+fn event_time_target(t: &str) -> Option<Result<usize, String>> {
+    let n = t.strip_prefix("event.")?.strip_suffix(".time")?;
+    Some(n.parse::<usize>().ok().filter(|n| *n >= 1).map(|n| n - 1).ok_or_else(|| format!("`{t}`: N of `event.N.time` counts from 1")))
 }
 
 /// Check every target against the loaded system: a Real parameter or
@@ -85,6 +100,14 @@ fn resolve(c: &Campaign, sys: &System) -> Result<HashMap<String, Target>> {
         wanted.push((&p.east.0, &p.east.1, false));
     }
     for (t, at, scale) in wanted {
+        if let Some(index) = event_time_target(t) {
+            let index = index.map_err(|e| anyhow!("{at}: {e}"))?;
+            let event = sys.events.get(index).ok_or_else(|| {
+                anyhow!("{at}: `{t}` names event {} but the mission has {} `[[event]]`s", index + 1, sys.events.len())
+            })?;
+            out.insert(t.to_string(), Target { goes: Goes::EventTime(index), base: Some(event.time) });
+            continue;
+        }
         let (inst, var) = t.split_once('.').ok_or_else(|| anyhow!("{at}: `{t}` is not `instance.variable`"))?;
         let i = sys.fmus.iter().position(|f| f.name == inst).ok_or_else(|| {
             let names: Vec<&str> = sys.fmus.iter().map(|f| f.name.as_str()).collect();
@@ -105,7 +128,7 @@ fn resolve(c: &Campaign, sys: &System) -> Result<HashMap<String, Target>> {
         if scale && base.is_none() {
             bail!("{at}: `{t}` has no start value to scale");
         }
-        out.insert(t.to_string(), Target { port: Port { fmu: i, var: v.clone() }, base });
+        out.insert(t.to_string(), Target { goes: Goes::Variable(Port { fmu: i, var: v.clone() }), base });
     }
     Ok(out)
 }
@@ -115,6 +138,7 @@ struct Worker<'a> {
     campaign: &'a Campaign,
     sys: System,
     base_parameters: Vec<(Port, Value)>,
+    base_events: Vec<crate::system::Event>,
     targets: HashMap<String, Target>,
     fresh: bool,
 }
@@ -127,7 +151,8 @@ impl<'a> Worker<'a> {
         }
         let targets = resolve(c, &sys)?;
         let base_parameters = sys.parameters.clone();
-        Ok(Worker { campaign: c, sys, base_parameters, targets, fresh: true })
+        let base_events = sys.events.clone();
+        Ok(Worker { campaign: c, sys, base_parameters, base_events, targets, fresh: true })
     }
 
     fn run(&mut self, d: &Draw) -> Result<Row> {
@@ -143,16 +168,31 @@ impl<'a> Worker<'a> {
         }
         self.fresh = false;
         let mut params = self.base_parameters.clone();
+        let mut events = self.base_events.clone();
         for (t, s) in &d.settings {
             let target = &self.targets[t];
             let value = match *s {
                 Setting::Value(x) => x,
                 Setting::Scale(k) => k * target.base.expect("checked by resolve"),
             };
-            params.retain(|(p, _)| !(p.fmu == target.port.fmu && p.var.vr == target.port.var.vr));
-            params.push((target.port.clone(), Value::Real(value)));
+            match &target.goes {
+                Goes::Variable(port) => {
+                    params.retain(|(p, _)| !(p.fmu == port.fmu && p.var.vr == port.var.vr));
+                    params.push((port.clone(), Value::Real(value)));
+                }
+                Goes::EventTime(i) => {
+                    let (start, stop) = (self.sys.start_time, self.sys.stop_time);
+                    if !(value >= start && value < stop) {
+                        let e = format!("{t} = {value} s is not within the run [{start}, {stop}) s");
+                        return Ok(Row::failed(d.run, d.draw, d.numbers.clone(), e));
+                    }
+                    events[*i].time = value;
+                }
+            }
         }
+        events.sort_by(|a, b| a.time.total_cmp(&b.time));
         self.sys.parameters = params;
+        self.sys.events = events;
         let label = self.campaign.path.display().to_string();
         Ok(match cosim::run(&mut self.sys, None, None) {
             Ok(outcome) => Row::from_summary(d.run, d.draw, d.numbers.clone(), &crate::summary::summarize(&label, &outcome)),
