@@ -40,6 +40,9 @@ pub struct Args {
     /// Also time fmpy's loop and libcosim (scripts/bench_masters.py in .venv)
     #[arg(long)]
     others: bool,
+    /// Only the FMI and direct loops (what the callgrind figures count)
+    #[arg(long)]
+    loop_only: bool,
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -77,6 +80,9 @@ pub fn main(args: Args) -> Result<()> {
     println!("  direct calls of the model crates:  {d:8.0} ns/step   {:7.1} ms/mission", d * steps as f64 / 1e6);
     println!("  ratio FMI / direct:                {:8.3}", f / d);
     println!("  load + instantiate both FMUs: {l:.2} ms");
+    if args.loop_only {
+        return Ok(());
+    }
 
     let (whole, bare) = whole_run(&args)?;
     println!("whole `gannet-master run` of {} in this process, median of {} repeats", args.system.display(), args.repeats.max(1));
