@@ -47,18 +47,25 @@ pub fn draw(c: &Campaign, run: usize) -> Draw {
     rng.set_stream(d as u64);
     let mut numbers = Vec::new();
     let mut settings = Vec::new();
-    for (e, n_levels) in c.entries.iter().zip(&levels) {
+    for e in &c.entries {
         let x = match &e.dist {
             Dist::Values(v) => {
-                let level = combo % n_levels;
-                combo /= n_levels;
+                let level = combo % v.len();
+                combo /= v.len();
                 v[level]
             }
             other => sample(other, &mut rng),
         };
         numbers.push(x);
         let s = if e.scale { Setting::Scale(x) } else { Setting::Value(x) };
-        settings.extend(e.targets.iter().map(|(t, _)| (t.clone(), s)));
+        if e.one_of {
+            let k = combo % e.targets.len();
+            combo /= e.targets.len();
+            numbers.push((k + 1) as f64);
+            settings.push((e.targets[k].0.clone(), s));
+        } else {
+            settings.extend(e.targets.iter().map(|(t, _)| (t.clone(), s)));
+        }
     }
     for p in &c.polars {
         let (m, dir) = (sample(&p.magnitude, &mut rng), sample(&p.direction_deg, &mut rng));
@@ -89,7 +96,7 @@ mod tests {
     }
 
     fn entry(name: &str, dist: Dist) -> Entry {
-        Entry { name: name.into(), targets: vec![(format!("p.{name}"), String::new())], dist, scale: false }
+        Entry { name: name.into(), targets: vec![(format!("p.{name}"), String::new())], dist, scale: false, one_of: false }
     }
 
     #[test]
@@ -109,6 +116,27 @@ mod tests {
         let m: Vec<f64> = (0..4).map(|d| all[d * 3].numbers[0]).collect();
         assert!(m.iter().all(|x| (0.5..1.5).contains(x)));
         assert!(m.windows(2).all(|w| w[0] != w[1]), "draws differ: {m:?}");
+    }
+
+    #[test]
+    fn a_one_of_entry_sets_one_target_per_run_each_a_level() {
+        let mut e = entry("when", Dist::Values(vec![100.0, 200.0]));
+        e.targets = (1..=3).map(|k| (format!("event.{k}.time"), String::new())).collect();
+        e.one_of = true;
+        let c = campaign(vec![e]);
+        assert_eq!(c.runs(), 4 * 2 * 3);
+        assert_eq!(c.drawn_columns(), ["when", "when_target"]);
+        assert_eq!(c.level_columns(), vec![(0, vec![100.0, 200.0]), (1, vec![1.0, 2.0, 3.0])]);
+        let mut seen = Vec::new();
+        for r in 0..6 {
+            let d = draw(&c, r);
+            assert_eq!(d.settings.len(), 1, "one target per run");
+            let k = d.numbers[1] as usize;
+            assert_eq!(d.settings[0], (format!("event.{k}.time"), Setting::Value(d.numbers[0])));
+            seen.push((d.numbers[0], k));
+        }
+        seen.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        assert_eq!(seen, [(100.0, 1), (100.0, 2), (100.0, 3), (200.0, 1), (200.0, 2), (200.0, 3)]);
     }
 
     #[test]

@@ -23,7 +23,7 @@ use crate::system::{Port, System};
 use anyhow::{anyhow, bail, Context, Result};
 use draw::{Draw, Setting};
 use report::Row;
-use spec::{Campaign, Dist};
+use spec::Campaign;
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -271,9 +271,9 @@ pub fn execute_each(
     Ok(rows)
 }
 
-/// Indices in the drawn numbers of the entries with `values` (the levels).
+/// Indices in the drawn numbers of the levels.
 fn level_columns(c: &Campaign) -> Vec<usize> {
-    c.entries.iter().enumerate().filter(|(_, e)| matches!(e.dist, Dist::Values(_))).map(|(i, _)| i).collect()
+    c.level_columns().into_iter().map(|(i, _)| i).collect()
 }
 
 pub struct Written {
@@ -334,9 +334,10 @@ pub fn run_resumable(c: &Campaign, out: &Path, runs: Range<usize>, workers: usiz
     crate::write_atomic(&json, (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
     let mut files = vec![csv, json];
     if plots {
-        let mut levels: Vec<Option<Vec<f64>>> =
-            c.entries.iter().map(|e| if let Dist::Values(v) = &e.dist { Some(v.clone()) } else { None }).collect();
-        levels.resize(drawn.len(), None);
+        let mut levels: Vec<Option<Vec<f64>>> = vec![None; drawn.len()];
+        for (i, v) in c.level_columns() {
+            levels[i] = Some(v);
+        }
         files.extend(crate::figures_into(out, |dir| report::plots(dir, &drawn, &levels, &rows))?);
     }
     Ok(Written { rows, kept, summary, files })

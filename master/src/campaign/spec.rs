@@ -14,6 +14,8 @@
 //! targets = ["plant.m_x", "plant.m_y", "plant.m_z"]
 //! uniform = [0.5, 1.5]                 # or normal = [mean, sd], or values = [...]
 //! scale = true                         # multiply each target's base value (default: set it)
+//! one_of = true                        # optional: the targets are alternatives, each a level
+//!                                      # (column `<name>_target`, from 1); the number goes to one
 //!
 //! [[vary_polar]]                       # a magnitude and a direction, set as two components
 //! name = "current"
@@ -65,6 +67,8 @@ struct VaryToml {
     values: Option<Spanned<Vec<f64>>>,
     #[serde(default)]
     scale: bool,
+    #[serde(default)]
+    one_of: bool,
 }
 
 #[derive(Deserialize, Default)]
@@ -102,6 +106,9 @@ pub struct Entry {
     pub targets: Vec<(String, String)>,
     pub dist: Dist,
     pub scale: bool,
+    /// The targets are alternatives: each run sets one of them, and which
+    /// is a level of its own (the column `<name>_target`, from 1).
+    pub one_of: bool,
 }
 
 /// A vector drawn as magnitude and direction (degrees from north towards
@@ -163,6 +170,23 @@ fn dist(src: &Source, d: &DistToml, span: std::ops::Range<usize>, allow_values: 
     Ok(Dist::Values(v.get_ref().clone()))
 }
 
+/// The drawn numbers' columns: each entry's name (and `<name>_target` for
+/// a `one_of`), then each polar's magnitude and direction.
+fn columns(entries: &[Entry], polars: &[Polar]) -> Vec<String> {
+    let mut c = Vec::new();
+    for e in entries {
+        c.push(e.name.clone());
+        if e.one_of {
+            c.push(format!("{}_target", e.name));
+        }
+    }
+    for p in polars {
+        c.push(format!("{}_magnitude", p.name));
+        c.push(format!("{}_direction_deg", p.name));
+    }
+    c
+}
+
 impl Campaign {
     pub fn load(path: &Path) -> Result<Campaign> {
         let text = std::fs::read_to_string(path).with_context(|| format!("{}: cannot read", path.display()))?;
@@ -198,6 +222,7 @@ impl Campaign {
                 targets: targets.iter().map(|t| (t.get_ref().clone(), src.at(t.span()).to_string())).collect(),
                 dist: d,
                 scale: v.scale,
+                one_of: v.one_of,
             });
         }
         let mut polars = Vec::new();
@@ -210,11 +235,7 @@ impl Campaign {
                 direction_deg: dist(&src, p.direction_deg.get_ref(), p.direction_deg.span(), false)?,
             });
         }
-        let mut names: Vec<String> = entries.iter().map(|e| e.name.clone()).collect();
-        for p in &polars {
-            names.push(format!("{}_magnitude", p.name));
-            names.push(format!("{}_direction_deg", p.name));
-        }
+        let names = columns(&entries, &polars);
         for (i, n) in names.iter().enumerate() {
             if names[..i].contains(n) {
                 return Err(anyhow!("{}: two varied numbers are both called `{n}`; give one a `name`", path.display()));
@@ -233,17 +254,37 @@ impl Campaign {
 
     /// The columns of the drawn numbers, in file order.
     pub fn drawn_columns(&self) -> Vec<String> {
-        let mut c: Vec<String> = self.entries.iter().map(|e| e.name.clone()).collect();
-        for p in &self.polars {
-            c.push(format!("{}_magnitude", p.name));
-            c.push(format!("{}_direction_deg", p.name));
-        }
-        c
+        columns(&self.entries, &self.polars)
     }
 
-    /// Levels per entry with `values` (1 for random entries).
+    /// Levels per entry: its `values` (1 for a random entry) times its
+    /// targets if they are `one_of`.
     pub fn levels(&self) -> Vec<usize> {
-        self.entries.iter().map(|e| if let Dist::Values(v) = &e.dist { v.len() } else { 1 }).collect()
+        self.entries
+            .iter()
+            .map(|e| {
+                let values = if let Dist::Values(v) = &e.dist { v.len() } else { 1 };
+                values * if e.one_of { e.targets.len() } else { 1 }
+            })
+            .collect()
+    }
+
+    /// The drawn columns that are levels, by position, with their levels:
+    /// an entry's `values`, and the target numbers 1..=n of a `one_of`.
+    pub fn level_columns(&self) -> Vec<(usize, Vec<f64>)> {
+        let mut out = Vec::new();
+        let mut at = 0;
+        for e in &self.entries {
+            if let Dist::Values(v) = &e.dist {
+                out.push((at, v.clone()));
+            }
+            at += 1;
+            if e.one_of {
+                out.push((at, (1..=e.targets.len()).map(|k| k as f64).collect()));
+                at += 1;
+            }
+        }
+        out
     }
 
     /// Every draw at every combination of levels.
