@@ -119,11 +119,11 @@ def old_fmpy_here():
 def test_each_fmi2_archive_simulates_in_old_fmpy_as_here(old_linux, tmp_path):
     out = chroot(old_linux, "cd /work && /opt/venv/bin/python simulate_each.py out "
                  + " ".join(f"dist/{f}" for f in FMI2_ARCHIVES))
-    assert out.count("6001 rows") == 2, out
+    assert out.count("6001 rows") == len(FMI2_ARCHIVES), out
     env = {**os.environ, "PYTHONPATH": str(old_fmpy_here())}
     here = subprocess.run([host_python(), str(SIMULATE_EACH), str(tmp_path), *[str(DIST / f) for f in FMI2_ARCHIVES]],
                           check=True, capture_output=True, text=True, env=env)
-    assert here.stdout.count("6001 rows") == 2, here.stdout
+    assert here.stdout.count("6001 rows") == len(FMI2_ARCHIVES), here.stdout
     for f in FMI2_ARCHIVES:
         name = pathlib.Path(f).stem + ".csv"
         assert largest_difference(old_linux / "work/out" / name, tmp_path / name) == 0.0, f
