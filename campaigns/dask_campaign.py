@@ -72,7 +72,7 @@ def bundle(master, campaign):
     files = [pathlib.Path(p) for p in master_says(master, campaign, "--print-files").splitlines() if p]
     common = pathlib.Path(os.path.commonpath([str(f.parent) for f in files]))
     buf = io.BytesIO()
-    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as z:
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED, compresslevel=1) as z:
         z.write(master, "bin/gannet-master")
         for f in files:
             z.write(f, "data/" + f.relative_to(common).as_posix())
