@@ -49,6 +49,9 @@ pub struct Event {
     pub sets: Vec<(Port, Value)>,
     /// Where the file gave each value, for a message about it.
     pub origins: Vec<String>,
+    /// Its place among the file's `[[event]]`s, from 0 (`events` is in
+    /// time order).
+    pub index: usize,
 }
 
 impl System {
@@ -88,6 +91,7 @@ impl System {
                 time: e.time,
                 sets: e.sets.iter().map(|(p, v)| (port(*p), v.clone())).collect(),
                 origins: e.origins.clone(),
+                index: e.index,
             })
             .collect();
         let record = match &r.record {

@@ -27,8 +27,15 @@ use nalgebra::{DMatrix, DVector};
 /// Singular values below this fraction of the largest count as zero.
 const RANK_TOLERANCE: f64 = 1e-10;
 
+/// Commands beyond this (N, N·m) are scaled down to it, direction kept: far
+/// beyond every limit the least-squares thrusts no longer depend on the
+/// command's size, and the search's tolerances stay finite.
+const LARGEST_COMMAND: f64 = 1e12;
+
 /// Thrusts for `tau` within `limits` (a limit of 0: a failed thruster).
 pub fn allocate(b: &Configuration, tau: &Vector6, limits: &[f64; N], weights: &[f64; N]) -> [f64; N] {
+    let largest = tau.amax();
+    let tau = &if largest > LARGEST_COMMAND { tau * (LARGEST_COMMAND / largest) } else { *tau };
     let healthy: Vec<usize> = (0..N).filter(|&i| limits[i] > 0.0).collect();
     let mut t = [0.0; N];
     if healthy.is_empty() {
@@ -80,7 +87,10 @@ fn bounded(b: &Configuration, healthy: &[usize], limits: &[f64; N], weights: &[f
         })
         .collect();
     patterns.sort_by_key(|p| p.iter().filter(|h| **h != Hold::Free).count());
-    let tol = 1e-9 * (1.0 + tau.norm()) * (1.0 + limits.iter().cloned().fold(0.0, f64::max));
+    // round-off allowances: on a free thrust against its own limit, and on
+    // a held one's gradient against the size of its column times the
+    // residual (the gradient's own scale)
+    let slack = |i: usize| 1e-9 * (1.0 + limits[i]);
     let mut best: Option<([f64; N], f64)> = None;
     for p in &patterns {
         let mut t = [0.0; N];
@@ -94,7 +104,7 @@ fn bounded(b: &Configuration, healthy: &[usize], limits: &[f64; N], weights: &[f
         }
         let held = Vector6::from_iterator((0..6).map(|r| (0..N).map(|i| b[(r, i)] * t[i]).sum::<f64>()));
         let x = pseudo_inverse(b, &free, weights, &(tau - held));
-        if free.iter().zip(&x).any(|(&i, v)| v.abs() > limits[i] + tol) {
+        if free.iter().zip(&x).any(|(&i, v)| v.abs() > limits[i] + slack(i)) {
             continue;
         }
         for (&i, v) in free.iter().zip(&x) {
@@ -102,10 +112,11 @@ fn bounded(b: &Configuration, healthy: &[usize], limits: &[f64; N], weights: &[f
         }
         let residual = b * nalgebra::SVector::<f64, N>::from(t) - tau;
         let gradient = b.transpose() * residual;
+        let tol = |i: usize| 1e-9 * (1.0 + b.column(i).norm() * residual.norm());
         let kkt = healthy.iter().zip(p).all(|(&i, h)| match h {
             Hold::Free => true,
-            Hold::Upper => gradient[i] <= tol,
-            Hold::Lower => gradient[i] >= -tol,
+            Hold::Upper => gradient[i] <= tol(i),
+            Hold::Lower => gradient[i] >= -tol(i),
         });
         let cost = residual.norm_squared();
         if kkt {

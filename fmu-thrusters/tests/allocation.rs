@@ -62,7 +62,8 @@ fn a_failed_thruster_gives_exactly_zero_and_the_others_deliver() {
 
 #[test]
 fn a_command_that_needs_redistribution_is_still_exact() {
-    // the least-norm thrusts put thruster 3 at 22.5 N (> 20 N); 20, 5, 17.5, 17.5 deliver it
+    // the least-norm thrusts put thruster 3 at 22.5 N (> 20 N); thrusters
+    // 1-4 at 17.5, 17.5, 20, 5 N deliver it
     let tau = command(60.0, 0.0, 0.0, 1.5);
     let t = thrusts(&tau, [1.0; N]);
     within_limits(&t, [1.0; N]);
@@ -102,6 +103,20 @@ fn a_huge_command_stays_within_the_limits_and_is_least_squares() {
         }
         assert!(cost(&t) <= best + 1e-9, "command {k}: {} > grid's {best}", cost(&t));
     }
+}
+
+#[test]
+fn an_absurd_command_saturates_in_its_direction() {
+    // far beyond the limits the answer no longer depends on the size: the
+    // same thrusts for 1e6 and 1e300 times the same direction
+    let unit = command(1.0, -0.5, 0.03, 0.1);
+    let a = thrusts(&(unit * 1e6), [1.0; N]);
+    let b = thrusts(&(unit * 1e300), [1.0; N]);
+    within_limits(&b, [1.0; N]);
+    for i in 0..N {
+        assert!((a[i] - b[i]).abs() < 1e-6, "thruster {}: {} and {}", i + 1, a[i], b[i]);
+    }
+    assert_eq!(b[4], -30.0, "heave at its limit, the command's way");
 }
 
 #[test]

@@ -145,3 +145,25 @@ fn an_event_time_can_be_varied() {
     let e = execute(&write("c2.toml", "event.2.time"), 0..3, 1, None).err().unwrap().to_string();
     assert!(e.contains("names event 2 but the mission has 1"), "{e}");
 }
+
+/// `event.N` counts the file's `[[event]]`s in the file's order, whatever
+/// their times: here event 1 is at 30 s and event 2 at 10 s, and scaling
+/// event 1's time by 2 gives 60 s.
+#[test]
+fn event_n_counts_in_file_order() {
+    let system = format!(
+        "{}\n[[event]]\ntime = 30.0\nset = {{ \"plant.current_N\" = 0.2 }}\n\n[[event]]\ntime = 10.0\nset = {{ \"plant.current_E\" = 0.1 }}\n",
+        common::paper()
+    );
+    let (path, dir) = common::system_file("event_order", &system);
+    let p = dir.join("c.toml");
+    let text = format!(
+        "[campaign]\nsystem = \"{}\"\ndraws = 1\nseed = 1\nstop_time = 40.0\n\n[[vary]]\nname = \"later\"\ntargets = [\"event.1.time\"]\nvalues = [2.0]\nscale = true\n",
+        path.file_name().unwrap().to_string_lossy()
+    );
+    std::fs::write(&p, text).unwrap();
+    master::capture::install(false);
+    let rows = execute(&Campaign::load(&p).unwrap(), 0..1, 1, None).unwrap();
+    let e = rows[0].error.as_deref().unwrap_or("");
+    assert!(e.contains("event.1.time = 60 s is not within the run"), "{e}");
+}

@@ -131,6 +131,9 @@ pub struct Event {
     pub sets: Vec<(Port, Value)>,
     /// Where each of `sets` was given: `file:line:column`.
     pub origins: Vec<String>,
+    /// Its place among the file's `[[event]]`s, from 0 (the list is in
+    /// time order).
+    pub index: usize,
 }
 
 /// Whether an event at `time` falls due at communication point `t`: the
@@ -350,7 +353,7 @@ fn resolve_file<V: Var>(file: &SystemFile, src: &Source, models: &[Model<'_, V>]
             sets.push((p, typed));
             origins.push(src.at(value.span()).to_string());
         }
-        events.push(Event { time, sets, origins });
+        events.push(Event { time, sets, origins, index: events.len() });
     }
     events.sort_by(|a, b| a.time.total_cmp(&b.time));
     Ok(Resolved {

@@ -73,8 +73,8 @@ struct Target {
 enum Goes {
     /// A Real parameter or input, set before the run.
     Variable(Port),
-    /// The time of the system file's `[[event]]` of this index (from 0):
-    /// `event.N.time` names the N-th, from 1.
+    /// The time of the system file's `[[event]]` of this index in the
+    /// file (from 0): `event.N.time` names the N-th, from 1, in file order.
     EventTime(usize),
 }
 
@@ -102,10 +102,12 @@ fn resolve(c: &Campaign, sys: &System) -> Result<HashMap<String, Target>> {
     for (t, at, scale) in wanted {
         if let Some(index) = event_time_target(t) {
             let index = index.map_err(|e| anyhow!("{at}: {e}"))?;
-            let event = sys.events.get(index).ok_or_else(|| {
+            // the file's N-th event, wherever the time order puts it
+            let position = sys.events.iter().position(|e| e.index == index).ok_or_else(|| {
                 anyhow!("{at}: `{t}` names event {} but the mission has {} `[[event]]`s", index + 1, sys.events.len())
             })?;
-            out.insert(t.to_string(), Target { goes: Goes::EventTime(index), base: Some(event.time) });
+            let base = sys.events[position].time;
+            out.insert(t.to_string(), Target { goes: Goes::EventTime(index), base: Some(base) });
             continue;
         }
         let (inst, var) = t.split_once('.').ok_or_else(|| anyhow!("{at}: `{t}` is not `instance.variable`"))?;
@@ -186,7 +188,8 @@ impl<'a> Worker<'a> {
                         let e = format!("{t} = {value} s is not within the run [{start}, {stop}) s");
                         return Ok(Row::failed(d.run, d.draw, d.numbers.clone(), e));
                     }
-                    events[*i].time = value;
+                    let e = events.iter_mut().find(|e| e.index == *i).expect("checked by resolve");
+                    e.time = value;
                 }
             }
         }
