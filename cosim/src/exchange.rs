@@ -277,10 +277,12 @@ pub fn read_row(
             }
             (Some(buf), _) => {
                 f.get(&g.vrs, buf)?;
-                for (i, c) in g.columns.iter().enumerate() {
-                    row[*c] = buf.number(i);
-                    if let (Some(k), Some(cell)) = (g.cells[i], buf.cell(i)) {
-                        cells[k] = cell;
+                buf.write_numbers(row, &g.columns);
+                if buf.needs_cells() {
+                    for (i, k) in g.cells.iter().enumerate() {
+                        if let (Some(k), Some(cell)) = (k, buf.cell(i)) {
+                            cells[*k] = cell;
+                        }
                     }
                 }
             }

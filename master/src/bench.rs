@@ -77,7 +77,7 @@ pub fn main(args: Args) -> Result<()> {
     }
     let (f, d, l) = (median(fmi_ns), median(direct_ns), median(load_ms));
     crate::outln!("paper mission, {steps} communication steps, median of {} repeats", args.repeats.max(1));
-    crate::outln!("  through FMI (2 FMUs, fmi crate):   {f:8.0} ns/step   {:7.1} ms/mission", f * steps as f64 / 1e6);
+    crate::outln!("  through FMI (2 FMUs, fmi-import):  {f:8.0} ns/step   {:7.1} ms/mission", f * steps as f64 / 1e6);
     crate::outln!("  direct calls of the model crates:  {d:8.0} ns/step   {:7.1} ms/mission", d * steps as f64 / 1e6);
     crate::outln!("  ratio FMI / direct:                {:8.3}", f / d);
     crate::outln!("  load + instantiate both FMUs: {l:.2} ms");

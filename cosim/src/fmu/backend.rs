@@ -105,6 +105,7 @@ impl Backend {
 
     /// Every value of every variable of `vrs` (arrays whole) into `buf`,
     /// which holds room for them and says their type.
+    #[inline]
     pub fn get(&mut self, vrs: &[u32], buf: &mut Buffer) -> CallResult {
         match self {
             Backend::Cs2(i) | Backend::Me2(Integrated { inst: i, .. }) => match buf {

@@ -91,6 +91,7 @@ impl Buffer {
     /// Value `i` as a float, for a row: exact for every type but the 64-bit
     /// integers (whose exact value is [`Buffer::cell`]); NaN for a String
     /// or Binary.
+    #[inline]
     pub fn number(&self, i: usize) -> f64 {
         match self {
             Buffer::F32(v) => f64::from(v[i]),
@@ -105,6 +106,31 @@ impl Buffer {
             Buffer::U64(v) => v[i] as f64,
             Buffer::Bool(v) => f64::from(u8::from(v[i])),
             Buffer::Str(_) | Buffer::Bin(_) => f64::NAN,
+        }
+    }
+
+    /// Every value as a float (as [`Buffer::number`]) into `row`, value
+    /// `i` at `columns[i]`: one dispatch on the type for the whole run.
+    #[inline]
+    pub fn write_numbers(&self, row: &mut [f64], columns: &[usize]) {
+        fn put<T: Copy>(v: &[T], row: &mut [f64], columns: &[usize], f: impl Fn(T) -> f64) {
+            for (x, c) in v.iter().zip(columns) {
+                row[*c] = f(*x);
+            }
+        }
+        match self {
+            Buffer::F32(v) => put(v, row, columns, f64::from),
+            Buffer::F64(v) => put(v, row, columns, |x| x),
+            Buffer::I8(v) => put(v, row, columns, f64::from),
+            Buffer::U8(v) => put(v, row, columns, f64::from),
+            Buffer::I16(v) => put(v, row, columns, f64::from),
+            Buffer::U16(v) => put(v, row, columns, f64::from),
+            Buffer::I32(v) => put(v, row, columns, f64::from),
+            Buffer::U32(v) => put(v, row, columns, f64::from),
+            Buffer::I64(v) => put(v, row, columns, |x| x as f64),
+            Buffer::U64(v) => put(v, row, columns, |x| x as f64),
+            Buffer::Bool(v) => put(v, row, columns, |x| f64::from(u8::from(x))),
+            Buffer::Str(_) | Buffer::Bin(_) => columns.iter().for_each(|c| row[*c] = f64::NAN),
         }
     }
 

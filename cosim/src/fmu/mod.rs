@@ -314,6 +314,7 @@ impl Fmu {
     }
 
     /// Every value of the variables `vrs` (all of `buf`'s type) into `buf`.
+    #[inline]
     pub fn get(&mut self, vrs: &[u32], buf: &mut Buffer) -> Result<()> {
         self.backend.get(vrs, buf).map_err(|e| self.fail("", e))
     }
@@ -368,6 +369,7 @@ impl Fmu {
     }
 
     #[inline(always)]
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Stepped> {
         match self.backend.do_step(t, h) {
             Ok(s) => Ok(s),

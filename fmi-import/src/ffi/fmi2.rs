@@ -219,36 +219,41 @@ impl Instance {
         call!(self, fmi2Reset())
     }
 
+    #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
         call!(self, fmi2GetReal(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()))
     }
 
+    #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
         call!(self, fmi2SetReal(vrs.as_ptr(), vrs.len(), values.as_ptr()))
     }
 
+    #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
         call!(self, fmi2GetInteger(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()))
     }
 
+    #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
         call!(self, fmi2SetInteger(vrs.as_ptr(), vrs.len(), values.as_ptr()))
     }
 
+    #[inline]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
-        let mut ints = std::mem::take(&mut self.booleans);
-        ints.clear();
-        ints.resize(vrs.len(), 0);
+        if self.booleans.len() < vrs.len() {
+            self.booleans.resize(vrs.len(), 0);
+        }
+        let ints = &mut self.booleans[..vrs.len()];
         let r = call!(self, fmi2GetBoolean(vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()));
-        for (o, i) in out.iter_mut().zip(&ints) {
+        for (o, i) in out.iter_mut().zip(ints.iter()) {
             *o = *i != 0;
         }
-        self.booleans = ints;
         r
     }
 
@@ -278,6 +283,7 @@ impl Instance {
 
     /// `fmi2DoStep`; a Discard asks `fmi2Terminated` whether the FMU ended
     /// the simulation (then it is no error) and where it stopped.
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         match call!(self, fmi2DoStep(t, h, 1)) {
             Ok(()) => Ok(Stepped::default()),

@@ -178,9 +178,11 @@ macro_rules! call {
 /// every listed variable (arrays whole), `values.len()` of them.
 macro_rules! typed {
     ($($get:ident $set:ident $fget:ident $fset:ident $t:ty;)*) => {$(
+        #[inline]
         pub fn $get(&mut self, vrs: &[u32], out: &mut [$t]) -> CallResult {
             call!(self, $fget(vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()))
         }
+        #[inline]
         pub fn $set(&mut self, vrs: &[u32], values: &[$t]) -> CallResult {
             call!(self, $fset(vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()))
         }
@@ -335,6 +337,8 @@ impl Instance {
     }
 
     /// `fmi3DoStep`, with where and why the FMU stopped.
+    #[inline]
+    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t + h);
         call!(self, fmi3DoStep(t, h, true, &mut event, &mut terminate, &mut early, &mut last))?;

@@ -83,12 +83,21 @@ pub struct CallError {
 pub type CallResult<T = ()> = Result<T, CallError>;
 
 /// OK and Warning go on (a warning was logged); anything else is an error
-/// with what the instance logged.
+/// with what the instance logged. Inlined into every call, the error
+/// built out of line: the loop's calls pay one comparison each.
+#[inline(always)]
 fn check(call: &'static str, status: u32, sink: &LogSink) -> CallResult {
-    match Status::from_number(status) {
-        Status::Ok | Status::Warning => Ok(()),
-        status => Err(CallError { call, status, reason: sink.take_errors() }),
+    if status <= 1 {
+        Ok(())
+    } else {
+        Err(failed(call, status, sink))
     }
+}
+
+#[cold]
+#[inline(never)]
+fn failed(call: &'static str, status: u32, sink: &LogSink) -> CallError {
+    CallError { call, status: Status::from_number(status), reason: sink.take_errors() }
 }
 
 /// Why a library cannot be used.
