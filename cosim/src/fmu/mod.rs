@@ -369,7 +369,6 @@ impl Fmu {
     }
 
     #[inline(always)]
-    #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Stepped> {
         match self.backend.do_step(t, h) {
             Ok(s) => Ok(s),
