@@ -5,119 +5,46 @@ use super::log::{gannet_fmi2_logger, LogSink};
 use super::{c_string, check, copied, CallError, CallResult, EventInfo, Kind, LoadError, Status, Stepped};
 use fmi_sys::fmi2 as b;
 use std::ffi::CString;
-use std::path::Path;
 use std::sync::Arc;
 
-/// The functions every instance calls, whatever its interface.
-const COMMON: &[&str] = &[
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-];
-const CO_SIMULATION: &[&str] = &["fmi2DoStep", "fmi2GetBooleanStatus", "fmi2GetRealStatus"];
-const MODEL_EXCHANGE: &[&str] = &[
-    "fmi2EnterEventMode",
-    "fmi2NewDiscreteStates",
-    "fmi2EnterContinuousTimeMode",
-    "fmi2CompletedIntegratorStep",
-    "fmi2SetTime",
-    "fmi2SetContinuousStates",
-    "fmi2GetDerivatives",
-    "fmi2GetEventIndicators",
-    "fmi2GetContinuousStates",
-    "fmi2GetNominalsOfContinuousStates",
-];
-
-/// The functions an instance of `kind` calls: what [`Library::load`]
-/// requires and what the binary's exports are checked for.
-pub fn required(kind: Kind) -> Vec<&'static str> {
-    let own = match kind {
-        Kind::CoSimulation => CO_SIMULATION,
-        Kind::ModelExchange => MODEL_EXCHANGE,
-    };
-    COMMON.iter().chain(own).copied().collect()
-}
-
-/// Whether the binding found `name` in the library.
-macro_rules! found {
-    ($binding:expr, $name:expr, [$($f:ident),* $(,)?]) => {
-        match $name {
-            $(stringify!($f) => $binding.$f.is_ok(),)*
-            _ => false,
-        }
-    };
-}
-
-/// A loaded FMI 2.0 library, every function of its interface found.
-pub struct Library {
-    binding: b::Fmi2Binding,
-}
-
-impl Library {
-    /// Load `path` for `kind`. Called only on a binary whose headers were
-    /// checked for this machine (`crate::Archive`).
-    pub(crate) fn load(path: &Path, kind: Kind) -> Result<Arc<Library>, LoadError> {
-        // SAFETY: loading runs the library's initializers; the binary was
-        // checked for this machine's format and architecture and found
-        // whole, and an FMU's initializers are the FMU's to get right.
-        let binding = unsafe { b::Fmi2Binding::new(path) }.map_err(|e| LoadError::Library(e.to_string()))?;
-        let missing: Vec<&'static str> = required(kind)
-            .into_iter()
-            .filter(|name| {
-                !found!(
-                    binding,
-                    *name,
-                    [
-                        fmi2Instantiate,
-                        fmi2FreeInstance,
-                        fmi2SetupExperiment,
-                        fmi2EnterInitializationMode,
-                        fmi2ExitInitializationMode,
-                        fmi2Terminate,
-                        fmi2Reset,
-                        fmi2GetReal,
-                        fmi2GetInteger,
-                        fmi2GetBoolean,
-                        fmi2GetString,
-                        fmi2SetReal,
-                        fmi2SetInteger,
-                        fmi2SetBoolean,
-                        fmi2SetString,
-                        fmi2DoStep,
-                        fmi2GetBooleanStatus,
-                        fmi2GetRealStatus,
-                        fmi2EnterEventMode,
-                        fmi2NewDiscreteStates,
-                        fmi2EnterContinuousTimeMode,
-                        fmi2CompletedIntegratorStep,
-                        fmi2SetTime,
-                        fmi2SetContinuousStates,
-                        fmi2GetDerivatives,
-                        fmi2GetEventIndicators,
-                        fmi2GetContinuousStates,
-                        fmi2GetNominalsOfContinuousStates,
-                    ]
-                )
-            })
-            .collect();
-        if !missing.is_empty() {
-            return Err(LoadError::Missing(missing));
-        }
-        Ok(Arc::new(Library { binding }))
-    }
-}
+library!(
+    "2.0",
+    b::Fmi2Binding,
+    common: [
+        fmi2Instantiate,
+        fmi2FreeInstance,
+        fmi2SetupExperiment,
+        fmi2EnterInitializationMode,
+        fmi2ExitInitializationMode,
+        fmi2Terminate,
+        fmi2Reset,
+        fmi2GetReal,
+        fmi2GetInteger,
+        fmi2GetBoolean,
+        fmi2GetString,
+        fmi2SetReal,
+        fmi2SetInteger,
+        fmi2SetBoolean,
+        fmi2SetString,
+    ],
+    co_simulation: [
+        fmi2DoStep,
+        fmi2GetBooleanStatus,
+        fmi2GetRealStatus,
+    ],
+    model_exchange: [
+        fmi2EnterEventMode,
+        fmi2NewDiscreteStates,
+        fmi2EnterContinuousTimeMode,
+        fmi2CompletedIntegratorStep,
+        fmi2SetTime,
+        fmi2SetContinuousStates,
+        fmi2GetDerivatives,
+        fmi2GetEventIndicators,
+        fmi2GetContinuousStates,
+        fmi2GetNominalsOfContinuousStates,
+    ],
+);
 
 /// One FMI 2.0 instance.
 pub struct Instance {

@@ -5,153 +5,64 @@ use super::log::{fmi3_message, LogSink};
 use super::{c_string, check, copied, CallResult, EventInfo, Kind, LoadError, Stepped};
 use fmi_sys::fmi3 as b;
 use std::ffi::CString;
-use std::path::Path;
 use std::sync::Arc;
 
-/// The functions every instance calls, whatever its interface.
-const COMMON: &[&str] = &[
-    "fmi3FreeInstance",
-    "fmi3EnterInitializationMode",
-    "fmi3ExitInitializationMode",
-    "fmi3EnterConfigurationMode",
-    "fmi3ExitConfigurationMode",
-    "fmi3Terminate",
-    "fmi3Reset",
-    "fmi3GetFloat32",
-    "fmi3GetFloat64",
-    "fmi3GetInt8",
-    "fmi3GetUInt8",
-    "fmi3GetInt16",
-    "fmi3GetUInt16",
-    "fmi3GetInt32",
-    "fmi3GetUInt32",
-    "fmi3GetInt64",
-    "fmi3GetUInt64",
-    "fmi3GetBoolean",
-    "fmi3GetString",
-    "fmi3GetBinary",
-    "fmi3SetFloat32",
-    "fmi3SetFloat64",
-    "fmi3SetInt8",
-    "fmi3SetUInt8",
-    "fmi3SetInt16",
-    "fmi3SetUInt16",
-    "fmi3SetInt32",
-    "fmi3SetUInt32",
-    "fmi3SetInt64",
-    "fmi3SetUInt64",
-    "fmi3SetBoolean",
-    "fmi3SetString",
-    "fmi3SetBinary",
-];
-const CO_SIMULATION: &[&str] = &["fmi3InstantiateCoSimulation", "fmi3DoStep"];
-const MODEL_EXCHANGE: &[&str] = &[
-    "fmi3InstantiateModelExchange",
-    "fmi3EnterEventMode",
-    "fmi3UpdateDiscreteStates",
-    "fmi3EnterContinuousTimeMode",
-    "fmi3CompletedIntegratorStep",
-    "fmi3SetTime",
-    "fmi3SetContinuousStates",
-    "fmi3GetContinuousStateDerivatives",
-    "fmi3GetEventIndicators",
-    "fmi3GetContinuousStates",
-    "fmi3GetNominalsOfContinuousStates",
-];
-
-/// The functions an instance of `kind` calls.
-pub fn required(kind: Kind) -> Vec<&'static str> {
-    let own = match kind {
-        Kind::CoSimulation => CO_SIMULATION,
-        Kind::ModelExchange => MODEL_EXCHANGE,
-    };
-    COMMON.iter().chain(own).copied().collect()
-}
-
-/// Whether the binding found `name` in the library.
-macro_rules! found {
-    ($binding:expr, $name:expr, [$($f:ident),* $(,)?]) => {
-        match $name {
-            $(stringify!($f) => $binding.$f.is_ok(),)*
-            _ => false,
-        }
-    };
-}
-
-/// A loaded FMI 3.0 library, every function of its interface found.
-pub struct Library {
-    binding: b::Fmi3Binding,
-}
-
-impl Library {
-    /// Load `path` for `kind`. Called only on a binary whose headers were
-    /// checked for this machine (`crate::Archive`).
-    pub(crate) fn load(path: &Path, kind: Kind) -> Result<Arc<Library>, LoadError> {
-        // SAFETY: as for FMI 2.0 (`super::fmi2::Library::load`).
-        let binding = unsafe { b::Fmi3Binding::new(path) }.map_err(|e| LoadError::Library(e.to_string()))?;
-        let missing: Vec<&'static str> = required(kind)
-            .into_iter()
-            .filter(|name| {
-                !found!(
-                    binding,
-                    *name,
-                    [
-                        fmi3FreeInstance,
-                        fmi3EnterInitializationMode,
-                        fmi3ExitInitializationMode,
-                        fmi3EnterConfigurationMode,
-                        fmi3ExitConfigurationMode,
-                        fmi3Terminate,
-                        fmi3Reset,
-                        fmi3GetFloat32,
-                        fmi3GetFloat64,
-                        fmi3GetInt8,
-                        fmi3GetUInt8,
-                        fmi3GetInt16,
-                        fmi3GetUInt16,
-                        fmi3GetInt32,
-                        fmi3GetUInt32,
-                        fmi3GetInt64,
-                        fmi3GetUInt64,
-                        fmi3GetBoolean,
-                        fmi3GetString,
-                        fmi3GetBinary,
-                        fmi3SetFloat32,
-                        fmi3SetFloat64,
-                        fmi3SetInt8,
-                        fmi3SetUInt8,
-                        fmi3SetInt16,
-                        fmi3SetUInt16,
-                        fmi3SetInt32,
-                        fmi3SetUInt32,
-                        fmi3SetInt64,
-                        fmi3SetUInt64,
-                        fmi3SetBoolean,
-                        fmi3SetString,
-                        fmi3SetBinary,
-                        fmi3InstantiateCoSimulation,
-                        fmi3DoStep,
-                        fmi3InstantiateModelExchange,
-                        fmi3EnterEventMode,
-                        fmi3UpdateDiscreteStates,
-                        fmi3EnterContinuousTimeMode,
-                        fmi3CompletedIntegratorStep,
-                        fmi3SetTime,
-                        fmi3SetContinuousStates,
-                        fmi3GetContinuousStateDerivatives,
-                        fmi3GetEventIndicators,
-                        fmi3GetContinuousStates,
-                        fmi3GetNominalsOfContinuousStates,
-                    ]
-                )
-            })
-            .collect();
-        if !missing.is_empty() {
-            return Err(LoadError::Missing(missing));
-        }
-        Ok(Arc::new(Library { binding }))
-    }
-}
+library!(
+    "3.0",
+    b::Fmi3Binding,
+    common: [
+        fmi3FreeInstance,
+        fmi3EnterInitializationMode,
+        fmi3ExitInitializationMode,
+        fmi3EnterConfigurationMode,
+        fmi3ExitConfigurationMode,
+        fmi3Terminate,
+        fmi3Reset,
+        fmi3GetFloat32,
+        fmi3GetFloat64,
+        fmi3GetInt8,
+        fmi3GetUInt8,
+        fmi3GetInt16,
+        fmi3GetUInt16,
+        fmi3GetInt32,
+        fmi3GetUInt32,
+        fmi3GetInt64,
+        fmi3GetUInt64,
+        fmi3GetBoolean,
+        fmi3GetString,
+        fmi3GetBinary,
+        fmi3SetFloat32,
+        fmi3SetFloat64,
+        fmi3SetInt8,
+        fmi3SetUInt8,
+        fmi3SetInt16,
+        fmi3SetUInt16,
+        fmi3SetInt32,
+        fmi3SetUInt32,
+        fmi3SetInt64,
+        fmi3SetUInt64,
+        fmi3SetBoolean,
+        fmi3SetString,
+        fmi3SetBinary,
+    ],
+    co_simulation: [
+        fmi3InstantiateCoSimulation,
+        fmi3DoStep,
+    ],
+    model_exchange: [
+        fmi3InstantiateModelExchange,
+        fmi3EnterEventMode,
+        fmi3UpdateDiscreteStates,
+        fmi3EnterContinuousTimeMode,
+        fmi3CompletedIntegratorStep,
+        fmi3SetTime,
+        fmi3SetContinuousStates,
+        fmi3GetContinuousStateDerivatives,
+        fmi3GetEventIndicators,
+        fmi3GetContinuousStates,
+        fmi3GetNominalsOfContinuousStates,
+    ],
+);
 
 /// One FMI 3.0 instance.
 pub struct Instance {
@@ -337,7 +248,6 @@ impl Instance {
     }
 
     /// `fmi3DoStep`, with where and why the FMU stopped.
-    #[inline]
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t + h);

@@ -19,6 +19,60 @@
 //! returned, and for each array a pointer and its length taken from the
 //! same Rust slice. What the FMU does with them is the FMU's to get right.
 
+/// One standard's library: the functions of its interface by name (those
+/// every instance calls, and those of Co-Simulation and of Model
+/// Exchange), [`required`](fmi2::required) and the `Library` that loads a
+/// binary and checks that every function the chosen interface needs was
+/// found in it. One list of names per standard, written once.
+macro_rules! library {
+    ($standard:literal, $binding:ty,
+     common: [$($c:ident),* $(,)?],
+     co_simulation: [$($cs:ident),* $(,)?],
+     model_exchange: [$($me:ident),* $(,)?] $(,)?) => {
+        const COMMON: &[&str] = &[$(stringify!($c)),*];
+        const CO_SIMULATION: &[&str] = &[$(stringify!($cs)),*];
+        const MODEL_EXCHANGE: &[&str] = &[$(stringify!($me)),*];
+
+        /// The functions an instance of `kind` calls: what [`Library::load`]
+        /// requires and what the binary's exports are checked for.
+        pub fn required(kind: Kind) -> Vec<&'static str> {
+            let own = match kind {
+                Kind::CoSimulation => CO_SIMULATION,
+                Kind::ModelExchange => MODEL_EXCHANGE,
+            };
+            COMMON.iter().chain(own).copied().collect()
+        }
+
+        #[doc = concat!("A loaded FMI ", $standard, " library, every function of its interface found.")]
+        pub struct Library {
+            binding: $binding,
+        }
+
+        impl Library {
+            /// Load `path` for `kind`. Called only on a binary whose headers
+            /// were checked for this machine (`crate::Archive`).
+            pub(crate) fn load(path: &std::path::Path, kind: Kind) -> Result<std::sync::Arc<Library>, LoadError> {
+                // SAFETY: loading runs the library's initializers; the binary
+                // was checked for this machine's format and architecture and
+                // found whole, and an FMU's initializers are the FMU's to get
+                // right.
+                let binding = unsafe { <$binding>::new(path) }.map_err(|e| LoadError::Library(e.to_string()))?;
+                let found = |name: &str| match name {
+                    $(stringify!($c) => binding.$c.is_ok(),)*
+                    $(stringify!($cs) => binding.$cs.is_ok(),)*
+                    $(stringify!($me) => binding.$me.is_ok(),)*
+                    _ => false,
+                };
+                let missing: Vec<&'static str> = required(kind).into_iter().filter(|name| !found(name)).collect();
+                if !missing.is_empty() {
+                    return Err(LoadError::Missing(missing));
+                }
+                Ok(std::sync::Arc::new(Library { binding }))
+            }
+        }
+    };
+}
+
 pub mod fmi2;
 pub mod fmi3;
 mod log;
