@@ -29,9 +29,12 @@ pub struct EndedBy {
     pub t: f64,
 }
 
-/// How the loop ended. `error` holds the failure of an FMU, if any; the
-/// recorder then has every row computed before it.
-pub struct Ended {
+/// How the loop ended, with the rows where the run kept them in memory
+/// (`R` = [`Trace`]: an [`Outcome`]). `error` holds the failure of an FMU,
+/// if any; the rows are then every row computed before it.
+pub struct Ended<R = ()> {
+    /// The rows kept in memory ([`run`]), or nothing ([`run_with`]).
+    pub trace: R,
     pub stopped_by_condition: bool,
     /// The FMU that ended the simulation (terminateSimulation, or FMI
     /// 2.0's Discard with fmi2Terminated), if one did.
@@ -47,16 +50,14 @@ pub struct Ended {
 }
 
 /// A run with its rows in memory: what [`run`] returns.
-pub struct Outcome {
-    pub trace: Trace,
-    pub stopped_by_condition: bool,
-    pub ended_by: Option<EndedBy>,
-    pub t_end: f64,
-    pub steps: usize,
-    pub error: Option<Error>,
-    pub parameters: BTreeMap<String, f64>,
-    /// The communication points at which events were applied.
-    pub event_times: Vec<f64>,
+pub type Outcome = Ended<Trace>;
+
+impl Ended {
+    /// The same end, with the rows kept.
+    fn with_trace(self, trace: Trace) -> Outcome {
+        let Ended { trace: (), stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times } = self;
+        Outcome { trace, stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times }
+    }
 }
 
 /// The communication points t_k as the decimals the user meant, for the
@@ -265,8 +266,7 @@ impl Started<'_> {
             Some(sink) => self.run(&mut (&mut trace, sink), progress)?,
             None => self.run(&mut trace, progress)?,
         };
-        let Ended { stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times } = ended;
-        Ok(Outcome { trace, stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times })
+        Ok(ended.with_trace(trace))
     }
 
     /// The stepping loop, the one every run goes through: at each
@@ -315,6 +315,7 @@ impl Started<'_> {
         let stop = stepped?.expect("the loop stops at k = n_max");
         flushed?;
         Ok(Ended {
+            trace: (),
             stopped_by_condition: stop.by_condition,
             ended_by: stop.ended_by,
             t_end: stop.t,

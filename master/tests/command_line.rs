@@ -18,23 +18,17 @@ fn paper_path() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../missions/paper.toml")
 }
 
+/// `run --no-plots --out OUT ARGS… missions/paper.toml`.
+fn run_paper(out: &Path, args: &[&str]) -> Output {
+    let (out, mission) = (out.to_str().unwrap(), paper_path());
+    let head = ["run", "--no-plots", "--out", out];
+    master(&[&head[..], args, &[mission.to_str().unwrap()]].concat())
+}
+
 #[test]
 fn set_and_stop_time_take_the_place_of_the_files_values() {
     let out = scratch("set");
-    let mission = paper_path();
-    let r = master(&[
-        "run",
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "plant.m_x=60",
-        "--set",
-        "autopilot.Gamma_X=0",
-        "--stop-time",
-        "20",
-        mission.to_str().unwrap(),
-    ]);
+    let r = run_paper(&out, &["--set", "plant.m_x=60", "--set", "autopilot.Gamma_X=0", "--stop-time", "20"]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let last = csv.lines().last().unwrap();
@@ -95,16 +89,7 @@ fn a_reader_that_goes_away_ends_the_master_quietly() {
 #[test]
 fn the_time_column_is_the_decimal_of_the_step() {
     let out = scratch("time");
-    let mission = paper_path();
-    let r = master(&[
-        "run",
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-        "--stop-time",
-        "264.1",
-        mission.to_str().unwrap(),
-    ]);
+    let r = run_paper(&out, &["--stop-time", "264.1"]);
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
     let times: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
@@ -115,16 +100,7 @@ fn the_time_column_is_the_decimal_of_the_step() {
 #[test]
 fn a_refused_value_is_said_once_where_it_was_given() {
     let out = scratch("refused");
-    let mission = paper_path();
-    let r = master(&[
-        "run",
-        "--no-plots",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "autopilot.waypoints=0,0,5; 0,8",
-        mission.to_str().unwrap(),
-    ]);
+    let r = run_paper(&out, &["--set", "autopilot.waypoints=0,0,5; 0,8"]);
     assert!(!r.status.success());
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.starts_with("error: --set autopilot.waypoints=0,0,5; 0,8: "), "{err}");
@@ -144,12 +120,12 @@ fn a_refused_value_is_said_once_where_it_was_given() {
     assert!(err.contains(&format!("system.toml:{line}:13: autopilot")), "{err}");
     assert_eq!(err.matches("2 coordinates").count(), 1, "{err}");
 
-    let r = master(&["run", "--no-plots", "--set", "plant.mass=1", mission.to_str().unwrap()]);
+    let r = run_paper(&out, &["--set", "plant.mass=1"]);
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("--set plant.mass=1: instance `plant` (GannetPlant) has no variable `mass`"), "{err}");
-    let r = master(&["run", "--no-plots", "--set", "plant.m_x=heavy", mission.to_str().unwrap()]);
+    let r = run_paper(&out, &["--set", "plant.m_x=heavy"]);
     assert!(String::from_utf8_lossy(&r.stderr).contains("`plant.m_x` is Real; `heavy` is not one"));
-    let r = master(&["run", "--no-plots", "--set", "nonsense", mission.to_str().unwrap()]);
+    let r = run_paper(&out, &["--set", "nonsense"]);
     assert_eq!(r.status.code(), Some(2));
 }
 

@@ -7,6 +7,7 @@
 
 mod common;
 
+use master::campaign::RunOptions;
 use master::system::Overrides;
 use quick_xml::events::Event;
 use std::path::Path;
@@ -355,7 +356,13 @@ direction_deg = { uniform = [0.0, 360.0] }
     master::capture::install(false);
     let c = master::campaign::spec::Campaign::load(&path).unwrap();
     let out = dir.join("out");
-    let w = master::campaign::run_to(&c, &out, 0..4, 2, true, false).unwrap();
+    let w = master::campaign::run_to(
+        &c,
+        &out,
+        0..4,
+        RunOptions { workers: 2, plots: true, progress: false, resume: false },
+    )
+    .unwrap();
     // every vehicle completes on the reference's schedule: one completion time
     let times: Vec<f64> = w.rows.iter().map(|r| r.completion_time.unwrap()).collect();
     assert!(times.iter().all(|t| *t == times[0]), "{times:?}");

@@ -399,31 +399,26 @@ pub struct Written {
     pub files: Vec<PathBuf>,
 }
 
-/// Run a campaign (or a chunk of it) and write its table, summary and plots.
-pub fn run_to(
-    c: &Campaign,
-    out: &Path,
-    runs: Range<usize>,
-    workers: usize,
-    plots: bool,
-    progress: bool,
-) -> Result<Written> {
-    run_resumable(c, out, runs, workers, plots, progress, false)
+/// How [`run_to`] runs a campaign.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions {
+    /// Runs at once (processes' threads).
+    pub workers: usize,
+    /// Write the campaign's figures at the end.
+    pub plots: bool,
+    /// A bar on a terminal, elsewhere a line every few seconds.
+    pub progress: bool,
+    /// Continue an interrupted campaign in `out` (`--resume`).
+    pub resume: bool,
 }
 
-/// [`run_to`], or with `resume` its continuation in `out`: the complete
-/// rows of `runs.csv` kept, a torn last row dropped, the missing runs run.
+/// Run a campaign (or a chunk of it) and write its table, summary and
+/// plots; with `resume`, its continuation in `out`: the complete rows of
+/// `runs.csv` kept, a torn last row dropped, the missing runs run.
 /// `runs.csv` grows as runs complete; `summary.json` and the plots are
 /// written at the end, each whole or not at all.
-pub fn run_resumable(
-    c: &Campaign,
-    out: &Path,
-    runs: Range<usize>,
-    workers: usize,
-    plots: bool,
-    progress: bool,
-    resume: bool,
-) -> Result<Written> {
+pub fn run_to(c: &Campaign, out: &Path, runs: Range<usize>, options: RunOptions) -> Result<Written> {
+    let RunOptions { workers, plots, progress, resume } = options;
     let csv = out.join("runs.csv");
     if resume && !csv.exists() && !table::Fingerprint::path(out).exists() {
         bail!(
@@ -571,7 +566,8 @@ pub fn main(args: Args) -> Result<()> {
     let stem = args.campaign.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "campaign".into());
     let out = args.out.unwrap_or_else(|| PathBuf::from("results/campaigns").join(stem));
     let start = std::time::Instant::now();
-    let w = run_resumable(&c, &out, runs.clone(), workers, !args.no_plots, true, args.resume)?;
+    let options = RunOptions { workers, plots: !args.no_plots, progress: true, resume: args.resume };
+    let w = run_to(&c, &out, runs.clone(), options)?;
     let secs = start.elapsed().as_secs_f64();
     crate::out!("{}", w.summary.text());
     let ran = runs.len() - w.kept;
