@@ -229,17 +229,7 @@ macro_rules! sequences_of {
                             _ => FMI2_OK,
                         }
                     };
-                    prop_assert!(
-                        matches!(status, FMI2_OK | FMI2_WARNING | FMI2_DISCARD | FMI2_ERROR),
-                        "{op:?}: status {status}"
-                    );
-                    if illegal {
-                        prop_assert_eq!(status, FMI2_ERROR, "{:?} is illegal", op);
-                    }
-                    if status >= FMI2_DISCARD {
-                        prop_assert!(support::messages() > before, "{op:?}: status {status} without a logged reason");
-                    }
-                    prop_assert_eq!(support::panics(), 0, "a panic in {:?}", op);
+                    support::check_answer(&op, status, illegal, before)?;
                 }
                 // SAFETY: `c` is live; freeing it frees the states it still holds.
                 unsafe { fmi2FreeInstance(c) };

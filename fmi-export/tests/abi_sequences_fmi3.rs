@@ -292,17 +292,7 @@ macro_rules! sequences_of {
                             _ => FMI3_OK,
                         }
                     };
-                    prop_assert!(
-                        matches!(status, FMI3_OK | FMI3_WARNING | FMI3_DISCARD | FMI3_ERROR),
-                        "{op:?}: status {status}"
-                    );
-                    if illegal {
-                        prop_assert_eq!(status, FMI3_ERROR, "{:?} is illegal", op);
-                    }
-                    if status >= FMI3_DISCARD {
-                        prop_assert!(support::messages() > before, "{op:?}: status {status} without a logged reason");
-                    }
-                    prop_assert_eq!(support::panics(), 0, "a panic in {:?}", op);
+                    support::check_answer(&op, status, illegal, before)?;
                 }
                 // SAFETY: `c` is live; freeing it frees the states it still holds.
                 unsafe { fmi3FreeInstance(c) };

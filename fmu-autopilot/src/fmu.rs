@@ -52,23 +52,19 @@ type V = Variable<MracAutopilotFmu>;
 /// projection: a Real parameter `<estimate>_min` or `<estimate>_max`.
 macro_rules! bound {
     ($est:literal, $vr:literal, $unit:literal, $dof:ident, $i:literal, min) => {
-        V::real_parameter(
-            concat!($est, "_min"),
-            $vr,
-            Some($unit),
-            concat!("Lower bound of ", $est, " under projection"),
-            |m| m.autopilot.config.$dof.lower[$i],
-            |m, v| m.autopilot.config.$dof.lower[$i] = v,
-        )
+        bound!(@ $est, "_min", "Lower", lower, $vr, $unit, $dof, $i)
     };
     ($est:literal, $vr:literal, $unit:literal, $dof:ident, $i:literal, max) => {
+        bound!(@ $est, "_max", "Upper", upper, $vr, $unit, $dof, $i)
+    };
+    (@ $est:literal, $suffix:literal, $which:literal, $side:ident, $vr:literal, $unit:literal, $dof:ident, $i:literal) => {
         V::real_parameter(
-            concat!($est, "_max"),
+            concat!($est, $suffix),
             $vr,
             Some($unit),
-            concat!("Upper bound of ", $est, " under projection"),
-            |m| m.autopilot.config.$dof.upper[$i],
-            |m, v| m.autopilot.config.$dof.upper[$i] = v,
+            concat!($which, " bound of ", $est, " under projection"),
+            |m| m.autopilot.config.$dof.$side[$i],
+            |m, v| m.autopilot.config.$dof.$side[$i] = v,
         )
     };
 }

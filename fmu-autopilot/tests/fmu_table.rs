@@ -15,23 +15,9 @@ fn the_spec_names_are_there() {
     };
     assert_eq!(names(Causality::Input), ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"]);
     let outputs = names(Causality::Output);
-    for n in [
-        "tau_X",
-        "tau_Z",
-        "tau_N",
-        "x_d",
-        "y_d",
-        "z_d",
-        "psi_d",
-        "m_x_hat",
-        "d_x_hat",
-        "m_z_hat",
-        "d_z_hat",
-        "m_N_hat",
-        "d_N_hat",
-        "waypoint_index",
-        "mission_complete",
-    ] {
+    let commands_and_references = ["tau_X", "tau_Z", "tau_N", "x_d", "y_d", "z_d", "psi_d"];
+    let estimates = ["m_x_hat", "d_x_hat", "m_z_hat", "d_z_hat", "m_N_hat", "d_N_hat"];
+    for n in commands_and_references.into_iter().chain(estimates).chain(["waypoint_index", "mission_complete"]) {
         assert!(outputs.contains(&n), "{n}");
     }
     let ty = |n: &str| MracAutopilotFmu::VARIABLES.iter().find(|v| v.name == n).unwrap().var_type();

@@ -18,8 +18,7 @@
 //! P⁺ (the a-posteriori least-squares update, a contraction for every κ);
 //! then p̂ ← p̂ − h·P⁺·Yᵀ·s.
 
-use super::{dot, EstimationConfig, Estimator, Params, N};
-use crate::dof::{DofGains, DofOutput};
+use super::{dot, Estimator, Params, StepInput, N};
 use serde::{Deserialize, Serialize};
 
 /// The least-squares gain P (symmetric, positive semi-definite) and its
@@ -54,16 +53,10 @@ impl Gain {
     }
 }
 
-/// One step of the law; `data` is the filtered (φ_f, y_f) of the step that
+/// One step of the law; `input.data` is the filtered (φ_f, y_f) of the step that
 /// ended now, with that step's length.
-pub fn step(
-    e: &mut Estimator,
-    cfg: &EstimationConfig,
-    g: &DofGains,
-    out: &DofOutput,
-    data: Option<(Params, f64)>,
-    h: f64,
-) {
+pub fn step(e: &mut Estimator, input: StepInput<'_>) {
+    let StepInput { cfg, g, out, data, h } = input;
     let n = e.n();
     if let Some((phi, y)) = data {
         let h_data = e.prev.map_or(h, |p| p.h);

@@ -21,8 +21,7 @@
 //! the stack's term implicitly, (I + hΓκ·Σφ_jφ_jᵀ)·p̂⁺ = p̂ − hΓ·Yᵀs +
 //! hΓκ·Σφ_j y_j, stable for every κ.
 
-use super::{eigenvalues, solve, EstimationConfig, Estimator, Params, N};
-use crate::dof::{DofGains, DofOutput};
+use super::{eigenvalues, solve, Estimator, Params, StepInput, N};
 use serde::{Deserialize, Serialize};
 
 /// A candidate must differ from the last recorded point by this much
@@ -108,16 +107,10 @@ impl Stack {
     }
 }
 
-/// One step of the law; `data` is the filtered (φ_f, y_f) of the step that
+/// One step of the law; `input.data` is the filtered (φ_f, y_f) of the step that
 /// ended now.
-pub fn step(
-    e: &mut Estimator,
-    cfg: &EstimationConfig,
-    g: &DofGains,
-    out: &DofOutput,
-    data: Option<(Params, f64)>,
-    h: f64,
-) {
+pub fn step(e: &mut Estimator, input: StepInput<'_>) {
+    let StepInput { cfg, g, out, data, h } = input;
     let n = e.n();
     if let Some((phi, y)) = data {
         e.stack.consider(&phi, y, &Estimator::scale(g), n, cfg.history_size);

@@ -156,6 +156,17 @@ pub fn dot(a: &Params, b: &Params) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// What a law's step reads: the configuration, the DOF's gains, the
+/// command of t_k (s_k, Y_k), the filtered (φ_f, y_f) of the step that
+/// ended at t_k if there is one, and the step's length h.
+pub struct StepInput<'a> {
+    pub cfg: &'a EstimationConfig,
+    pub g: &'a DofGains,
+    pub out: &'a DofOutput,
+    pub data: Option<(Params, f64)>,
+    pub h: f64,
+}
+
 /// The estimator of one DOF: the estimates and everything a law carries
 /// from step to step (all in the FMU state).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -215,11 +226,11 @@ impl Estimator {
             }
             Law::Composite => {
                 let data = self.filtered(cfg, now);
-                composite::step(self, cfg, g, out, data, h);
+                composite::step(self, StepInput { cfg, g, out, data, h });
             }
             Law::Concurrent => {
                 let data = self.filtered(cfg, now);
-                concurrent::step(self, cfg, g, out, data, h);
+                concurrent::step(self, StepInput { cfg, g, out, data, h });
             }
         }
         if cfg.projection {
