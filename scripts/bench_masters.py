@@ -110,13 +110,8 @@ def main():
     args = p.parse_args()
     log_output_level(CosimLogLevel.ERROR)
     work = pathlib.Path(tempfile.mkdtemp(prefix="bench-masters-"))
-    for f in [
-        "OspSystemStructure.xml",
-        "GannetPlant.fmu",
-        "MracAutopilot.fmu",
-        "GannetPlant_OspModelDescription.xml",
-        "MracAutopilot_OspModelDescription.xml",
-    ]:
+    models = ["GannetPlant", "MracAutopilot"]
+    for f in ["OspSystemStructure.xml"] + [f"{m}{end}" for end in (".fmu", "_OspModelDescription.xml") for m in models]:
         shutil.copy(DIST / f, work / f)
     times = {
         "libcosim, simulate_until": [],

@@ -52,6 +52,20 @@ def number(x):
     return float(x) if x not in ("", None) else float("nan")
 
 
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def finish_series(fig, axes, legend_loc, title, path):
+    """The time axis, the legend and the title of a figure of seed 1's run, saved."""
+    axes[0].legend(fontsize=8, loc=legend_loc)
+    axes[-1].set_xlabel("time t (s)")
+    fig.suptitle(f"missions/sensors.toml, seed 1: {title}")
+    save(fig, path)
+
+
 def fig_measured(t, path):
     """Each sensor's measurement against the true value, 60 s to 75 s."""
     window = (t["time"] >= 60) & (t["time"] <= 75)
@@ -81,12 +95,7 @@ def fig_measured(t, path):
             label="estimated (navigation)",
         )
         ax.set_ylabel(label)
-    axes[0].legend(fontsize=8, loc="best")
-    axes[-1].set_xlabel("time t (s)")
-    fig.suptitle("missions/sensors.toml, seed 1: measured and estimated against true")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    finish_series(fig, axes, "best", "measured and estimated against true", path)
 
 
 def fig_navigation(t, path):
@@ -105,12 +114,7 @@ def fig_navigation(t, path):
         lim = np.percentile(np.abs(band), 99) * 1.2
         ax.set_ylim(-lim, lim)
         ax.set_ylabel(f"{name} ({unit})")
-    axes[0].legend(fontsize=8, loc="upper right")
-    axes[-1].set_xlabel("time t (s)")
-    fig.suptitle("missions/sensors.toml, seed 1: navigation error and its 3σ band")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    finish_series(fig, axes, "upper right", "navigation error and its 3σ band", path)
 
 
 def fig_estimates(rows, crb, path):
@@ -141,9 +145,7 @@ def fig_estimates(rows, crb, path):
         "missions/estimation-sensors.toml, 50 seeds: estimates (dots), their mean (bar), ± the Cramér–Rao bound (band)",
         fontsize=9,
     )
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    save(fig, path)
 
 
 def fig_grade(rows, path):
@@ -187,9 +189,7 @@ def fig_grade(rows, path):
     b.set_ylabel("mean relative error over the seeds (%)")
     b.legend(fontsize=8)
     fig.suptitle("campaigns/sensor_grade.toml: 50 seeds at each grade")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    save(fig, path)
 
 
 def information(summary):

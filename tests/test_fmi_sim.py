@@ -44,6 +44,13 @@ def read_sim(out):
     return np.genfromtxt(lines, delimiter=",", names=True)
 
 
+def run_fmi_sim(fmu, inputs, out, interface, step):
+    """fmi-sim over 50 s of `inputs`, every step recorded, into `out`."""
+    cmd = [fmi_sim(), "--model", str(fmu), "-i", str(inputs), "-o", str(out), interface]
+    r = subprocess.run(cmd + ["--step", step, "-f", "50", "-n", "0"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr[-2000:]
+
+
 @pytest.mark.parametrize("name", list(INPUTS))
 @pytest.mark.parametrize("suffix", ["", "-fmi3"])
 def test_fmi_sim_agrees_with_fmpy(name, suffix, tmp_path, plant_fmu):
@@ -51,27 +58,7 @@ def test_fmi_sim_agrees_with_fmpy(name, suffix, tmp_path, plant_fmu):
     table_file = tmp_path / "in.csv"
     table_file.write_text(INPUTS[name])
     out = tmp_path / "out.csv"
-    r = subprocess.run(
-        [
-            fmi_sim(),
-            "--model",
-            str(fmu),
-            "-i",
-            str(table_file),
-            "-o",
-            str(out),
-            "co-simulation",
-            "--step",
-            "0.01",
-            "-f",
-            "50",
-            "-n",
-            "0",
-        ],
-        capture_output=True,
-        text=True,
-    )
-    assert r.returncode == 0, r.stderr[-2000:]
+    run_fmi_sim(fmu, table_file, out, "co-simulation", "0.01")
     sim = read_sim(out)
     ref = simulate_fmu(str(fmu), stop_time=50.0, output_interval=0.01, input=table(name))
     assert len(sim) == len(ref) == 5001
@@ -90,27 +77,7 @@ def test_fmi_sim_integrates_the_plant_as_model_exchange(suffix, tmp_path):
     fmu = require(DIST / f"GannetPlant{suffix}.fmu")
     (tmp_path / "in.csv").write_text(INPUTS["GannetPlant"])
     out = tmp_path / "out.csv"
-    r = subprocess.run(
-        [
-            fmi_sim(),
-            "--model",
-            str(fmu),
-            "-i",
-            str(tmp_path / "in.csv"),
-            "-o",
-            str(out),
-            "model-exchange",
-            "--step",
-            "0.001",
-            "-f",
-            "50",
-            "-n",
-            "0",
-        ],
-        capture_output=True,
-        text=True,
-    )
-    assert r.returncode == 0, r.stderr[-2000:]
+    run_fmi_sim(fmu, tmp_path / "in.csv", out, "model-exchange", "0.001")
     sim = read_sim(out)
     ref = simulate_fmu(str(fmu), stop_time=50.0, output_interval=0.01, input=table("GannetPlant"))
     for n in ["x", "y", "z", "psi", "u", "w", "r"]:

@@ -128,13 +128,8 @@ def test_the_system_structure_validates_against_libcosims_own_schema(tmp_path):
 @pytest.fixture
 def osp_copy(tmp_path):
     log_output_level(CosimLogLevel.ERROR)
-    for f in [
-        "OspSystemStructure.xml",
-        "GannetPlant.fmu",
-        "MracAutopilot.fmu",
-        "GannetPlant_OspModelDescription.xml",
-        "MracAutopilot_OspModelDescription.xml",
-    ]:
+    models = ["GannetPlant", "MracAutopilot"]
+    for f in ["OspSystemStructure.xml"] + [f"{m}{end}" for end in (".fmu", "_OspModelDescription.xml") for m in models]:
         shutil.copy(require(DIST / f), tmp_path / f)
     return tmp_path
 

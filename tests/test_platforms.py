@@ -99,16 +99,21 @@ def pack(merge, out):
     )
 
 
+def assert_refused(tmp_path, message):
+    """Packing the merge folder fails, saying `message`."""
+    r = pack(tmp_path / "merge", tmp_path / "out")
+    assert r.returncode != 0
+    assert message in r.stderr, r.stderr
+
+
 def test_a_linux_binary_declared_as_windows_is_refused(tmp_path):
     so = zipfile.ZipFile(require(DIST / "GannetPlant.fmu")).read("binaries/linux64/GannetPlant.so")
     (tmp_path / "merge/win64").mkdir(parents=True)
     (tmp_path / "merge/win64/GannetPlant.dll").write_bytes(so)
-    r = pack(tmp_path / "merge", tmp_path / "out")
-    assert r.returncode != 0
-    assert (
-        "win64/GannetPlant.dll refused: ELF x86-64 binary, but binaries/win64 holds PE (Windows DLL) x86-64 libraries"
-        in r.stderr
-    ), r.stderr
+    assert_refused(
+        tmp_path,
+        "win64/GannetPlant.dll refused: ELF x86-64 binary, but binaries/win64 holds PE (Windows DLL) x86-64 libraries",
+    )
 
 
 def test_an_aarch64_binary_declared_as_x86_64_windows_is_refused(tmp_path):
@@ -118,19 +123,14 @@ def test_an_aarch64_binary_declared_as_x86_64_windows_is_refused(tmp_path):
         fmi3_functions(),
         compiler="aarch64-linux-gnu.2.17",
     )
-    r = pack(tmp_path / "merge", tmp_path / "out")
-    assert r.returncode != 0
-    assert "ELF aarch64 binary, but binaries/x86_64-windows holds PE (Windows DLL) x86-64" in r.stderr, r.stderr
+    assert_refused(tmp_path, "ELF aarch64 binary, but binaries/x86_64-windows holds PE (Windows DLL) x86-64")
 
 
 def test_a_binary_lacking_an_fmi_function_is_refused(tmp_path):
     stub_library(tmp_path / "merge/win64/GannetPlant.dll", "win64", [f for f in FMI2_FUNCTIONS if f != "fmi2DoStep"])
-    r = pack(tmp_path / "merge", tmp_path / "out")
-    assert r.returncode != 0
-    assert (
-        "win64/GannetPlant.dll refused: lacks 1 of the FMI functions the archive's standard needs: fmi2DoStep"
-        in r.stderr
-    ), r.stderr
+    assert_refused(
+        tmp_path, "win64/GannetPlant.dll refused: lacks 1 of the FMI functions the archive's standard needs: fmi2DoStep"
+    )
 
 
 @pytest.mark.parametrize(
