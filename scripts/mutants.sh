@@ -24,4 +24,4 @@ fi
 args=()
 for c in "${crates[@]}"; do args+=(-p "$c"); done
 # timeouts count as caught: a mutant that makes a loop endless is found
-cargo mutants "${args[@]}" --in-diff "$diff" -j 2 --timeout 120 --no-shuffle -o target/mutants
+cargo mutants "${args[@]}" --in-diff "$diff" --profile mutants -j 2 --timeout 120 --no-shuffle -o target/mutants

@@ -16,6 +16,8 @@ cargo fmt --all -- --check
 .venv/bin/ruff check .
 .venv/bin/ruff format --check .
 cargo clippy --workspace --all-targets --locked -q -- -D warnings
+# no library or binary function over 80 lines of code (clippy.toml); tests may be longer
+cargo clippy --workspace --lib --bins --locked -q -- -D warnings -W clippy::too_many_lines
 phase "packing dist/ for every platform: 5 targets, 18 libraries, 3 masters (usually 18 min the first time after mission.sh, 15 s later)"
 cargo run --release --locked -q -p packaging >/dev/null
 phase "cargo test --workspace (usually 6 min the first time, building the tests; 3 min later)"
