@@ -7,6 +7,7 @@
 //! writes with it.
 
 pub mod description;
+mod lexical;
 pub mod tree;
 pub mod types;
 pub mod xsd;

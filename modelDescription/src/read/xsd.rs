@@ -17,20 +17,60 @@
 //! Anything else in a schema file is a fault of this file, found by the
 //! tests that read every schema.
 
+pub use super::lexical::ValueFault;
+use super::lexical::{builtin, pattern_matches};
 use super::tree::{parse, Node, Pos};
 use std::collections::{BTreeSet, HashMap};
 use std::sync::OnceLock;
 
 /// A refusal of the schema, with where.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{at}: {message}")]
+#[error("{at}: {fault}")]
 pub struct SchemaError {
     pub at: Pos,
-    pub message: String,
+    /// Boxed: a model description's reader passes errors up by value.
+    pub fault: Box<SchemaFault>,
 }
 
-fn fault<T>(at: Pos, message: impl Into<String>) -> Result<T, SchemaError> {
-    Err(SchemaError { at, message: message.into() })
+/// What the schema refuses, naming the element (and attribute) at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SchemaFault {
+    #[error("the root element is <{found}>, not one of <{}>", roots.join(">, <"))]
+    Root { found: String, roots: Vec<String> },
+    #[error("<{element}> holds text only, not <{child}>")]
+    TextOnly { element: String, child: String },
+    /// The text of a simple-typed element.
+    #[error("<{element}>: {fault}")]
+    Text { element: String, fault: ValueFault },
+    #[error("<{element}> holds elements only, not the text `{text}`")]
+    ElementsOnly { element: String, text: String },
+    /// A child the content model does not allow there; `expected`: the
+    /// element names it allows at that position, if any.
+    #[error("<{element}> is not expected here in <{parent}>{}", expected_list(expected))]
+    Unexpected { element: String, parent: String, expected: Vec<String> },
+    #[error("<{element}> is incomplete{}", expected_list(expected))]
+    Incomplete { element: String, expected: Vec<String> },
+    #[error("<{element}> attribute `{attribute}`: {fault}")]
+    Attribute { element: String, attribute: String, fault: ValueFault },
+    #[error("<{element}> attribute `{attribute}` must be \"{fixed}\"")]
+    Fixed { element: String, attribute: String, fixed: String },
+    #[error("<{element}> has no attribute `{attribute}`")]
+    UnknownAttribute { element: String, attribute: String },
+    #[error("<{element}> lacks the required attribute `{attribute}`")]
+    MissingAttribute { element: String, attribute: String },
+}
+
+/// `; expected <a> or <b>`, or nothing.
+fn expected_list(names: &[String]) -> String {
+    if names.is_empty() {
+        return String::new();
+    }
+    let names: Vec<String> = names.iter().map(|n| format!("<{n}>")).collect();
+    format!("; expected {}", names.join(" or "))
+}
+
+fn fault<T>(at: Pos, fault: SchemaFault) -> Result<T, SchemaError> {
+    Err(SchemaError { at, fault: Box::new(fault) })
 }
 
 /// The schema files of one standard, by file name.
@@ -114,8 +154,8 @@ impl Schema {
     /// Check a whole document from its root element.
     pub fn validate(&self, root: &Node) -> Result<(), SchemaError> {
         let Some(decl) = self.elements.get(&root.name) else {
-            let roots: Vec<&str> = self.elements.keys().map(String::as_str).collect();
-            return fault(root.at, format!("the root element is <{}>, not one of <{}>", root.name, roots.join(">, <")));
+            let roots = self.elements.keys().cloned().collect();
+            return fault(root.at, SchemaFault::Root { found: root.name.clone(), roots });
         };
         self.element(root, decl)
     }
@@ -131,10 +171,11 @@ impl Schema {
             Type::Simple(st) => {
                 self.attributes(node, &[], false)?;
                 if let Some(child) = node.children.first() {
-                    return fault(child.at, format!("<{}> holds text only, not <{}>", node.name, child.name));
+                    let (element, name) = (node.name.clone(), child.name.clone());
+                    return fault(child.at, SchemaFault::TextOnly { element, child: name });
                 }
                 self.simple_value(st, &node.text)
-                    .map_err(|m| SchemaError { at: node.at, message: format!("<{}>: {m}", node.name) })
+                    .or_else(|f| fault(node.at, SchemaFault::Text { element: node.name.clone(), fault: f }))
             }
             Type::Any => Ok(()),
         }
@@ -163,7 +204,8 @@ impl Schema {
         let mixed = ct.attr("mixed") == Some("true")
             || ct.children.iter().any(|c| kind(c) == "complexContent" && c.attr("mixed") == Some("true"));
         if !mixed && !node.text.trim().is_empty() {
-            return fault(node.at, format!("<{}> holds elements only, not the text `{}`", node.name, node.text.trim()));
+            let (element, text) = (node.name.clone(), node.text.trim().to_string());
+            return fault(node.at, SchemaFault::ElementsOnly { element, text });
         }
         let particle = self.content(ct);
         let kids: Vec<&Node> = node.children.iter().collect();
@@ -174,11 +216,13 @@ impl Schema {
         };
         if !ends.contains(&kids.len()) {
             let at = tried.furthest.max(ends.iter().copied().max().unwrap_or(0));
-            let expected = tried.names.get(&at).map(|n| n.iter().map(|n| format!("<{n}>")).collect::<Vec<_>>());
-            let expected = expected.map_or(String::new(), |e| format!("; expected {}", e.join(" or ")));
+            let expected: Vec<String> = tried.names.get(&at).map_or(Vec::new(), |n| n.iter().cloned().collect());
             return match kids.get(at) {
-                Some(k) => fault(k.at, format!("<{}> is not expected here in <{}>{expected}", k.name, node.name)),
-                None => fault(node.at, format!("<{}> is incomplete{expected}", node.name)),
+                Some(k) => {
+                    let (element, parent) = (k.name.clone(), node.name.clone());
+                    fault(k.at, SchemaFault::Unexpected { element, parent, expected })
+                }
+                None => fault(node.at, SchemaFault::Incomplete { element: node.name.clone(), expected }),
             };
         }
         let mut decls = HashMap::new();
@@ -257,22 +301,28 @@ impl Schema {
                             None => SimpleRef::Named("xs:anySimpleType"),
                         },
                     };
-                    self.simple_value(st, &a.value).map_err(|m| SchemaError {
-                        at: a.at,
-                        message: format!("<{}> attribute `{}`: {m}", node.name, a.name),
-                    })?;
+                    let names = || (node.name.clone(), a.name.clone());
+                    if let Err(f) = self.simple_value(st, &a.value) {
+                        let (element, attribute) = names();
+                        return fault(a.at, SchemaFault::Attribute { element, attribute, fault: f });
+                    }
                     if let Some(fixed) = d.attr("fixed").filter(|f| *f != a.value.trim()) {
-                        return fault(a.at, format!("<{}> attribute `{}` must be \"{fixed}\"", node.name, a.name));
+                        let ((element, attribute), fixed) = (names(), fixed.to_string());
+                        return fault(a.at, SchemaFault::Fixed { element, attribute, fixed });
                     }
                 }
                 None if any => {}
-                None => return fault(a.at, format!("<{}> has no attribute `{}`", node.name, a.name)),
+                None => {
+                    let (element, attribute) = (node.name.clone(), a.name.clone());
+                    return fault(a.at, SchemaFault::UnknownAttribute { element, attribute });
+                }
             }
         }
         for d in declared.iter().filter(|d| d.attr("use") == Some("required")) {
             let name = d.attr("name").unwrap_or_default();
             if node.attr(name).is_none() {
-                return fault(node.at, format!("<{}> lacks the required attribute `{name}`", node.name));
+                let (element, attribute) = (node.name.clone(), name.to_string());
+                return fault(node.at, SchemaFault::MissingAttribute { element, attribute });
             }
         }
         Ok(())
@@ -399,7 +449,7 @@ impl Schema {
     }
 
     /// Check a simple value (an attribute's, or an element's text).
-    fn simple_value(&self, st: SimpleRef<'_>, value: &str) -> Result<(), String> {
+    fn simple_value(&self, st: SimpleRef<'_>, value: &str) -> Result<(), ValueFault> {
         match st {
             SimpleRef::Named(t) => match self.simple.get(local(t)) {
                 Some(def) => self.simple_value(SimpleRef::Inline(def), value),
@@ -429,7 +479,7 @@ impl Schema {
                             if members.iter().any(|m| self.simple_value(*m, value).is_ok()) {
                                 return Ok(());
                             }
-                            return Err(format!("`{value}` is none of the union's types"));
+                            return Err(ValueFault::Union { value: value.to_string() });
                         }
                         _ => {}
                     }
@@ -439,7 +489,7 @@ impl Schema {
         }
     }
 
-    fn restriction(&self, r: &Node, value: &str) -> Result<(), String> {
+    fn restriction(&self, r: &Node, value: &str) -> Result<(), ValueFault> {
         let base = r.attr("base").map_or(SimpleRef::Named("xs:anySimpleType"), SimpleRef::Named);
         self.simple_value(base, value)?;
         let facets =
@@ -448,89 +498,15 @@ impl Schema {
         // the base is a normalized string: compare collapsed
         let collapsed = value.split_whitespace().collect::<Vec<_>>().join(" ");
         if !enumeration.is_empty() && !enumeration.contains(&collapsed.as_str()) {
-            return Err(format!("`{value}` is not one of {}", enumeration.join(", ")));
+            let allowed = enumeration.iter().map(|e| e.to_string()).collect();
+            return Err(ValueFault::NotEnumerated { value: value.to_string(), allowed });
         }
         for pattern in facets("pattern") {
             if !pattern_matches(pattern, value) {
-                return Err(format!("`{value}` does not match the pattern {pattern}"));
+                return Err(ValueFault::Pattern { value: value.to_string(), pattern: pattern.to_string() });
             }
         }
         Ok(())
-    }
-}
-
-/// An XSD pattern, implicitly anchored, as the `regex` crate reads it
-/// (the FMI schemas' patterns use only syntax the two share).
-fn pattern_matches(pattern: &str, value: &str) -> bool {
-    static CACHE: OnceLock<std::sync::Mutex<HashMap<String, regex::Regex>>> = OnceLock::new();
-    let mut cache = CACHE.get_or_init(Default::default).lock().unwrap_or_else(|e| e.into_inner());
-    let re = cache
-        .entry(pattern.to_string())
-        .or_insert_with(|| regex::Regex::new(&format!("^(?:{pattern})$")).expect("schema: a pattern regex reads"));
-    re.is_match(value)
-}
-
-/// A built-in XSD type's lexical space (values collapsed, as for every
-/// type but the strings).
-fn builtin(t: &str, value: &str) -> Result<(), String> {
-    let v = value.trim();
-    let integer = |lo: i128, hi: i128| -> Result<(), String> {
-        let digits = v.strip_prefix(['+', '-']).unwrap_or(v);
-        if digits.is_empty() || !digits.bytes().all(|b| b.is_ascii_digit()) {
-            return Err(format!("`{value}` is not an integer"));
-        }
-        match v.parse::<i128>() {
-            Ok(n) if n >= lo && n <= hi => Ok(()),
-            _ if digits.len() > 38 && hi == i128::MAX => Ok(()),
-            _ => Err(format!("`{value}` is not an integer within {lo}..{hi} ({t})")),
-        }
-    };
-    match t {
-        "string" | "normalizedString" | "token" | "anySimpleType" | "anyURI" | "NCName" | "Name" | "ID" | "IDREF" => {
-            Ok(())
-        }
-        "boolean" => match v {
-            "true" | "false" | "1" | "0" => Ok(()),
-            _ => Err(format!("`{value}` is not a boolean (true, false, 1 or 0)")),
-        },
-        "double" | "float" | "decimal" => {
-            let special = matches!(v, "INF" | "-INF" | "+INF" | "NaN") && t != "decimal";
-            let digits = v.bytes().all(|b| b.is_ascii_digit() || matches!(b, b'+' | b'-' | b'.' | b'e' | b'E'));
-            let no_letters_but_e = t != "decimal" || !v.contains(['e', 'E']);
-            if special || (digits && no_letters_but_e && !v.is_empty() && v.parse::<f64>().is_ok()) {
-                Ok(())
-            } else {
-                Err(format!("`{value}` is not a number ({t})"))
-            }
-        }
-        "byte" => integer(i8::MIN.into(), i8::MAX.into()),
-        "short" => integer(i16::MIN.into(), i16::MAX.into()),
-        "int" => integer(i32::MIN.into(), i32::MAX.into()),
-        "long" => integer(i64::MIN.into(), i64::MAX.into()),
-        "unsignedByte" => integer(0, u8::MAX.into()),
-        "unsignedShort" => integer(0, u16::MAX.into()),
-        "unsignedInt" => integer(0, u32::MAX.into()),
-        "unsignedLong" => integer(0, u64::MAX.into()),
-        "nonNegativeInteger" => integer(0, i128::MAX),
-        "integer" => integer(i128::MIN, i128::MAX),
-        "hexBinary" => {
-            if v.len().is_multiple_of(2) && v.bytes().all(|b| b.is_ascii_hexdigit()) {
-                Ok(())
-            } else {
-                Err(format!("`{value}` is not hexBinary (pairs of hexadecimal digits)"))
-            }
-        }
-        "dateTime" => {
-            if pattern_matches(
-                r"-?[0-9]{4,}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}(\.[0-9]+)?(Z|[+-][0-9]{2}:[0-9]{2})?",
-                v,
-            ) {
-                Ok(())
-            } else {
-                Err(format!("`{value}` is not a dateTime (YYYY-MM-DDThh:mm:ss, an optional zone)"))
-            }
-        }
-        other => panic!("schema: the built-in type xs:{other} is not read by this checker"),
     }
 }
 
