@@ -4,7 +4,7 @@
 
 use crate::shared::{default_experiment, log_categories, real_text, unit_definitions};
 use crate::shared::{DefaultExperiment, LogCategories, UnitDefinitions};
-use crate::{check_table, guid, Access, Capabilities, Deps, Interface, TableError, Variable};
+use crate::{check_table, guid, Access, Capabilities, Deps, Interface, Variable};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -184,7 +184,7 @@ fn deps_text<M: Interface>(deps: Deps, own_state: Option<usize>) -> Option<Strin
 }
 
 /// The complete `modelDescription.xml` text.
-pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: &str) -> Result<String, TableError> {
+pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: &str) -> Result<String, crate::Error> {
     check_table::<M>()?;
     let info = M::INFO;
     let root = Root {
@@ -208,7 +208,7 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
         model_variables: ModelVariables { variables: model_variables::<M>() },
         model_structure: model_structure::<M>(),
     };
-    crate::xml_document(&root).map_err(TableError)
+    crate::xml_document(&root)
 }
 
 /// The table's variables, then the derivatives: der(x) of STATES[i] has

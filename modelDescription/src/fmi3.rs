@@ -17,7 +17,7 @@ use crate::shared::{default_experiment, log_categories, real_text, unit_definiti
 use crate::shared::{DefaultExperiment, LogCategories, UnitDefinitions};
 use crate::Capabilities;
 use crate::TIME_VALUE_REFERENCE;
-use crate::{check_table, guid, state_of_row, Access, Causality, Deps, Interface, TableError, Variable};
+use crate::{check_table, guid, state_of_row, Access, Causality, Deps, Interface, Variable};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -248,7 +248,7 @@ fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M, types: &mut Type
 }
 
 /// The complete FMI 3.0 `modelDescription.xml` text.
-pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: &str) -> Result<String, TableError> {
+pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: &str) -> Result<String, crate::Error> {
     check_table::<M>()?;
     let info = M::INFO;
     let mut types = Types(Vec::new());
@@ -276,7 +276,7 @@ pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: 
         model_variables: ModelVariables { variables },
         model_structure: model_structure::<M>(),
     };
-    crate::xml_document(&root).map_err(TableError)
+    crate::xml_document(&root)
 }
 
 /// `time`, the table's variables, then the derivatives; the declared

@@ -17,6 +17,7 @@
 //!
 //! This crate knows nothing of C, pointers or AUVs.
 
+mod error;
 pub mod fmi2;
 pub mod fmi3;
 mod guid;
@@ -29,9 +30,10 @@ pub mod units;
 mod variable;
 mod xml;
 
+pub use error::Error;
 pub use guid::{guid, interface_text};
 pub use state::{state_of_row, ContinuousState};
-pub use table::{check_table, TableError};
+pub use table::{check_table, StateFault, TableError, VariableFault};
 pub use variable::{Access, Causality, Deps, Initial, Variability, Variable, VariableType};
 pub use xml::xml_document;
 

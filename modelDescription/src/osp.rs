@@ -108,13 +108,34 @@ fn find<M: Interface>(name: &str) -> Option<&'static Variable<M>> {
     M::VARIABLES.iter().find(|v| v.name == name)
 }
 
+/// A rule of OSP-IS that a model's groups break, naming the group.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GroupError {
+    #[error("variable group `{group}` is named twice")]
+    NamedTwice { group: &'static str },
+    #[error("{} `{group}` must have two halves", kind.element())]
+    NotTwoHalves { kind: GroupKind, group: &'static str },
+    #[error("{} `{group}` must hold a {} then a {}", kind.element(), first.element(), second.element())]
+    Halves { kind: GroupKind, group: &'static str, first: GroupKind, second: GroupKind },
+    #[error("the halves of {} `{group}` must have opposite causalities", kind.element())]
+    SameCausality { kind: GroupKind, group: &'static str },
+    #[error("{} `{group}` must hold one to three variables", kind.element())]
+    VariableCount { kind: GroupKind, group: &'static str },
+    #[error("group `{group}`: no variable `{variable}`")]
+    NoVariable { group: &'static str, variable: &'static str },
+    #[error("group `{group}`: `{variable}` must be a real input or output with a unit")]
+    NotRealInputOrOutput { group: &'static str, variable: &'static str },
+    #[error("group `{group}`: `{variable}` differs from the others in causality or unit")]
+    Differs { group: &'static str, variable: &'static str },
+}
+
 /// The rules of OSP-IS that its schema does not check, for `M::GROUPS`.
-pub fn check_groups<M: Interface>() -> Result<(), String> {
+pub fn check_groups<M: Interface>() -> Result<(), GroupError> {
     let mut names = BTreeSet::new();
     for top in M::GROUPS {
         for g in top.with_nested() {
             if !names.insert(g.name) {
-                return Err(format!("variable group `{}` is named twice", g.name));
+                return Err(GroupError::NamedTwice { group: g.name });
             }
         }
         check_group::<M>(top)?;
@@ -123,42 +144,37 @@ pub fn check_groups<M: Interface>() -> Result<(), String> {
 }
 
 /// The causality of a group's variables, checked.
-fn check_group<M: Interface>(g: &Group) -> Result<Causality, String> {
+fn check_group<M: Interface>(g: &Group) -> Result<Causality, GroupError> {
+    let (kind, group) = (g.kind, g.name);
     match g.kind.halves() {
         Some((a, b)) => {
             let [first, second] = g.halves else {
-                return Err(format!("{} `{}` must have two halves", g.kind.element(), g.name));
+                return Err(GroupError::NotTwoHalves { kind, group });
             };
             if (first.kind, second.kind) != (a, b) || !g.variables.is_empty() {
-                return Err(format!(
-                    "{} `{}` must hold a {} then a {}",
-                    g.kind.element(),
-                    g.name,
-                    a.element(),
-                    b.element()
-                ));
+                return Err(GroupError::Halves { kind, group, first: a, second: b });
             }
             let (ca, cb) = (check_group::<M>(first)?, check_group::<M>(second)?);
             let opposite =
                 matches!((ca, cb), (Causality::Input, Causality::Output) | (Causality::Output, Causality::Input));
             if !opposite {
-                return Err(format!("the halves of {} `{}` must have opposite causalities", g.kind.element(), g.name));
+                return Err(GroupError::SameCausality { kind, group });
             }
             Ok(ca)
         }
         None => {
             if g.variables.is_empty() || g.variables.len() > 3 || !g.halves.is_empty() {
-                return Err(format!("{} `{}` must hold one to three variables", g.kind.element(), g.name));
+                return Err(GroupError::VariableCount { kind, group });
             }
             let mut causality = None;
             let mut unit = None;
-            for (name, _) in g.variables {
-                let v = find::<M>(name).ok_or_else(|| format!("group `{}`: no variable `{name}`", g.name))?;
+            for &(variable, _) in g.variables {
+                let v = find::<M>(variable).ok_or(GroupError::NoVariable { group, variable })?;
                 if !matches!(v.causality, Causality::Input | Causality::Output) || v.unit().is_none() {
-                    return Err(format!("group `{}`: `{name}` must be a real input or output with a unit", g.name));
+                    return Err(GroupError::NotRealInputOrOutput { group, variable });
                 }
                 if causality.is_some_and(|c| c != v.causality) || unit.is_some_and(|u| Some(u) != v.unit()) {
-                    return Err(format!("group `{}`: `{name}` differs from the others in causality or unit", g.name));
+                    return Err(GroupError::Differs { group, variable });
                 }
                 causality = Some(v.causality);
                 unit = v.unit();
@@ -261,8 +277,8 @@ pub const NAMESPACE: &str = "https://open-simulation-platform.com/OspModelDescri
 
 /// `<modelName>_OspModelDescription.xml` of model `M`: the units its groups
 /// use, then the groups in the schema's order.
-pub fn model_description_xml<M: Interface>() -> Result<String, String> {
-    check_groups::<M>().map_err(|e| format!("{}: {e}", M::INFO.model_name))?;
+pub fn model_description_xml<M: Interface>() -> Result<String, crate::Error> {
+    check_groups::<M>().map_err(|fault| crate::Error::Groups { model: M::INFO.model_name, fault })?;
     let used: BTreeSet<&'static str> =
         M::GROUPS.iter().flat_map(|g| g.leaf_variables()).filter_map(|n| find::<M>(n).and_then(|v| v.unit())).collect();
     let units = used

@@ -1,6 +1,8 @@
 //! GUID derivation and the FMI 2.0 table rules, on small test models.
 
-use model_description::{check_table, guid, ContinuousState, Deps, Interface, ModelInfo, Variable};
+use model_description::{
+    check_table, guid, ContinuousState, Deps, Interface, ModelInfo, TableError, Variable, VariableFault,
+};
 
 macro_rules! model {
     ($name:ident, $vars:expr) => {
@@ -91,10 +93,11 @@ impl Interface for WithState {
 
 #[test]
 fn value_references_are_unique_across_types_and_0_is_times() {
-    let e = check_table::<TimeVr>().unwrap_err().to_string();
-    assert!(e.contains("`b`") && e.contains("FMI 3.0 `time`"), "{e}");
-    let e = check_table::<SharedVr>().unwrap_err().to_string();
-    assert!(e.contains("`i`") && e.contains("used twice"), "{e}");
+    let e = check_table::<TimeVr>().unwrap_err();
+    assert!(matches!(e, TableError::Variable { name: "b", fault: VariableFault::TimeValueReference }), "{e:?}");
+    assert_eq!(e.to_string(), "variable `b`: value reference 0 is the FMI 3.0 `time`");
+    let e = check_table::<SharedVr>().unwrap_err();
+    assert!(matches!(e, TableError::Variable { name: "i", fault: VariableFault::ValueReferenceTwice }), "{e:?}");
 }
 
 #[test]
@@ -133,12 +136,14 @@ fn guid_changes_with_every_part_of_the_interface() {
 #[test]
 fn broken_tables_are_refused_with_the_variable_named() {
     check_table::<Base>().unwrap();
-    let e = check_table::<DuplicateName>().unwrap_err().to_string();
-    assert!(e.contains("`a`") && e.contains("not unique"), "{e}");
-    let e = check_table::<BadUnit>().unwrap_err().to_string();
-    assert!(e.contains("furlong"), "{e}");
-    let e = check_table::<DepOnOutput>().unwrap_err().to_string();
-    assert!(e.contains("not a known"), "{e}");
+    let e = check_table::<DuplicateName>().unwrap_err();
+    assert!(matches!(e, TableError::Variable { name: "a", fault: VariableFault::NameTwice }), "{e:?}");
+    let e = check_table::<BadUnit>().unwrap_err();
+    assert!(matches!(e, TableError::Variable { fault: VariableFault::UnknownUnit("furlong"), .. }), "{e:?}");
+    assert!(e.to_string().ends_with("unit `furlong` is not in units::UNITS and units::QUANTITIES"), "{e}");
+    let e = check_table::<DepOnOutput>().unwrap_err();
+    assert!(matches!(e, TableError::Variable { fault: VariableFault::DependencyNotKnown(_), .. }), "{e:?}");
+    assert!(e.to_string().contains("not a known"), "{e}");
 }
 
 #[test]
@@ -147,5 +152,6 @@ fn xml_declares_feedthrough_by_index() {
     let xml = model_description::fmi2::model_description_xml::<Base>(caps, "t").unwrap();
     assert!(xml.contains(r#"<Unknown index="2" dependencies="1"/>"#), "{xml}");
     assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"));
-    assert!(model_description::fmi2::model_description_xml::<BadUnit>(caps, "t").is_err());
+    let e = model_description::fmi2::model_description_xml::<BadUnit>(caps, "t").unwrap_err();
+    assert!(matches!(e, model_description::Error::Table(TableError::Variable { .. })), "{e:?}");
 }

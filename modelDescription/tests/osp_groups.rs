@@ -1,7 +1,7 @@
 //! OSP-IS variable groups: the rules the schema cannot check, and the
 //! document's shape (units from the table, groups in the schema's order).
 
-use model_description::osp::{check_groups, model_description_xml, Axis::*, Group, GroupKind::*};
+use model_description::osp::{check_groups, model_description_xml, Axis::*, Group, GroupError, GroupKind::*};
 use model_description::{Interface, ModelInfo, Variable};
 
 #[derive(Default)]
@@ -64,18 +64,27 @@ with_groups!(FourAxes, &[Group::leaf(Force, "force", &[("f", X), ("g", Y), ("f",
 #[test]
 fn groups_keep_the_rules_of_osp_is() {
     assert_eq!(check_groups::<Good>(), Ok(()));
-    let refused = [
-        (check_groups::<NoSuchVariable>(), "group `force`: no variable `h`"),
-        (check_groups::<MixedUnits>(), "group `force`: `v` differs from the others in causality or unit"),
-        (check_groups::<SameCausality>(), "the halves of LinearMechanicalPort `port` must have opposite causalities"),
-        (check_groups::<HalvesSwapped>(), "LinearMechanicalPort `port` must hold a Force then a LinearVelocity"),
-        (check_groups::<NameTwice>(), "variable group `a` is named twice"),
-        (check_groups::<FourAxes>(), "Force `force` must hold one to three variables"),
-    ];
-    for (got, want) in refused {
-        assert_eq!(got, Err(want.to_string()));
-    }
-    assert!(model_description_xml::<HalvesSwapped>().unwrap_err().starts_with("T: "));
+    let e = check_groups::<NoSuchVariable>().unwrap_err();
+    assert!(matches!(e, GroupError::NoVariable { group: "force", variable: "h" }), "{e:?}");
+    assert_eq!(e.to_string(), "group `force`: no variable `h`");
+    let e = check_groups::<MixedUnits>().unwrap_err();
+    assert!(matches!(e, GroupError::Differs { group: "force", variable: "v" }), "{e:?}");
+    assert_eq!(e.to_string(), "group `force`: `v` differs from the others in causality or unit");
+    let e = check_groups::<SameCausality>().unwrap_err();
+    assert!(matches!(e, GroupError::SameCausality { kind: LinearMechanicalPort, group: "port" }), "{e:?}");
+    assert_eq!(e.to_string(), "the halves of LinearMechanicalPort `port` must have opposite causalities");
+    let e = check_groups::<HalvesSwapped>().unwrap_err();
+    assert!(matches!(e, GroupError::Halves { first: Force, second: LinearVelocity, .. }), "{e:?}");
+    assert_eq!(e.to_string(), "LinearMechanicalPort `port` must hold a Force then a LinearVelocity");
+    let e = check_groups::<NameTwice>().unwrap_err();
+    assert!(matches!(e, GroupError::NamedTwice { group: "a" }), "{e:?}");
+    assert_eq!(e.to_string(), "variable group `a` is named twice");
+    let e = check_groups::<FourAxes>().unwrap_err();
+    assert!(matches!(e, GroupError::VariableCount { kind: Force, group: "force" }), "{e:?}");
+    assert_eq!(e.to_string(), "Force `force` must hold one to three variables");
+    let e = model_description_xml::<HalvesSwapped>().unwrap_err();
+    assert!(matches!(e, model_description::Error::Groups { model: "T", fault: GroupError::Halves { .. } }), "{e:?}");
+    assert!(e.to_string().starts_with("T: LinearMechanicalPort `port` must hold"), "{e}");
 }
 
 #[test]

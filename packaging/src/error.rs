@@ -22,9 +22,12 @@ pub enum Error {
     /// An instance whose FMU packaging does not build.
     #[error("{at}: `{file}` is not one of the FMUs packaging builds")]
     UnknownFmu { at: system_format::Location, file: String },
-    /// Writing XML (a model description, SSP or OSP file) or JSON.
-    #[error("{what}: {reason}")]
-    Xml { what: String, reason: String },
+    /// Writing XML (a model description, SSP or OSP file).
+    #[error("{what}: {source}")]
+    Xml { what: String, source: model_description::Error },
+    /// Writing JSON (a scenario).
+    #[error("{what}: {source}")]
+    Json { what: String, source: serde_json::Error },
     /// A scenario was asked of a system file without `[[event]]`.
     #[error("{}: has no [[event]] to write as a scenario", path.display())]
     NoEvents { path: PathBuf },

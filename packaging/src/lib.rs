@@ -48,19 +48,13 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
     FmuTarget {
         package,
         model_description: || {
-            fmi2::model_description_xml::<M>(fmi_export::fmi2::CAPABILITIES, &generation_tool()).map_err(|e| {
-                Error::Xml {
-                    what: format!("{} modelDescription.xml (FMI 2.0)", M::INFO.model_identifier),
-                    reason: e.to_string(),
-                }
+            fmi2::model_description_xml::<M>(fmi_export::fmi2::CAPABILITIES, &generation_tool()).map_err(|source| {
+                Error::Xml { what: format!("{} modelDescription.xml (FMI 2.0)", M::INFO.model_identifier), source }
             })
         },
         model_description_fmi3: || {
-            fmi3::model_description_xml::<M>(fmi_export::fmi3::CAPABILITIES, &generation_tool()).map_err(|e| {
-                Error::Xml {
-                    what: format!("{} modelDescription.xml (FMI 3.0)", M::INFO.model_identifier),
-                    reason: e.to_string(),
-                }
+            fmi3::model_description_xml::<M>(fmi_export::fmi3::CAPABILITIES, &generation_tool()).map_err(|source| {
+                Error::Xml { what: format!("{} modelDescription.xml (FMI 3.0)", M::INFO.model_identifier), source }
             })
         },
         documentation: docs::page::<M>,
@@ -70,7 +64,7 @@ fn target<M: Interface>(package: &'static str) -> FmuTarget {
         groups: M::GROUPS,
         osp_file_name: osp::file_name::<M>,
         osp_model_description: || {
-            osp::model_description_xml::<M>().map_err(|reason| Error::Xml { what: osp::file_name::<M>(), reason })
+            osp::model_description_xml::<M>().map_err(|source| Error::Xml { what: osp::file_name::<M>(), source })
         },
     }
 }

@@ -324,7 +324,7 @@ fn manifest(e: &Experiment) -> Result<String, Error> {
             references: csv("ref"),
         }],
     })
-    .map_err(|reason| Error::Xml { what: format!("{} fmi-ls-manifest.xml", e.model), reason })
+    .map_err(|source| Error::Xml { what: format!("{} fmi-ls-manifest.xml", e.model), source })
 }
 
 /// `out/cross-check/fmus/…`: each archive with its experiment, once per

@@ -174,7 +174,7 @@ pub fn system_structure(m: &Mission) -> Result<String, Error> {
             }
         },
     })
-    .map_err(|reason| Error::Xml { what: "OspSystemStructure.xml".into(), reason })
+    .map_err(|source| Error::Xml { what: "OspSystemStructure.xml".into(), source })
 }
 
 /// A group connection: (instance, group, instance, group).

@@ -62,5 +62,5 @@ pub fn json(m: &Mission) -> Result<String, Error> {
     };
     serde_json::to_string_pretty(&scenario)
         .map(|s| s + "\n")
-        .map_err(|e| Error::Xml { what: "scenario".into(), reason: e.to_string() })
+        .map_err(|source| Error::Json { what: "scenario".into(), source })
 }

@@ -201,7 +201,7 @@ pub fn ssd(m: &Mission) -> Result<String, Error> {
         },
         default_experiment: DefaultExperiment { start_time: m.system.start_time, stop_time: m.system.stop_time },
     })
-    .map_err(|reason| Error::Xml { what: "SystemStructure.ssd".into(), reason })
+    .map_err(|source| Error::Xml { what: "SystemStructure.ssd".into(), source })
 }
 
 /// Instance `i` (`name`) as an SSP component: its connectors and its
