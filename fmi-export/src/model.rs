@@ -82,6 +82,8 @@ pub fn check_real_blocks<M: FmuModel>() -> Result<(), String> {
 
 /// A model that the FMI layer can export.
 ///
+/// Its calls fail with the model's own typed error, [`Interface::Error`],
+/// whose text the instance logs with the call and returns `fmi2Error` for.
 /// The variable table ([`Interface::VARIABLES`]) serves every get and set;
 /// `Default` is the start; `Clone` and serde give FMU state save/restore, so
 /// everything that evolves must live in the struct.
@@ -89,10 +91,6 @@ pub trait FmuModel: Interface + Clone + Serialize + DeserializeOwned {
     /// Runs of Real variables kept side by side, for bulk get and set
     /// (none by default: every value goes through its accessor).
     const REAL_BLOCKS: &'static [RealBlock<Self>] = &[];
-
-    /// Why a call failed: the model's own typed error, whose text the
-    /// instance logs with the call and returns `fmi2Error` for.
-    type Error: std::fmt::Display;
 
     /// Called by `fmi2ExitInitializationMode`: check the parameters (the
     /// error names the one at fault) and set up the initial state.

@@ -39,6 +39,7 @@ const TABLE: &[V] = &[
 ];
 
 impl Interface for Vectors {
+    type Error = String; // a test model: its messages are all it needs
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [V] = TABLE;
 }
@@ -54,7 +55,6 @@ fn outputs(u: &[f64; 4], y: &mut [f64; 3]) {
 }
 
 impl FmuModel for Vectors {
-    type Error = String; // a test model: its messages are all it needs
     const REAL_BLOCKS: &'static [RealBlock<Self>] = &[
         RealBlock { first_vr: 1, len: 4, get: |m| &m.u, get_mut: |m| &mut m.u },
         RealBlock { first_vr: 10, len: 3, get: |m| &m.y, get_mut: |m| &mut m.y },
@@ -76,6 +76,7 @@ impl FmuModel for Vectors {
 struct Shifted(Vectors);
 
 impl Interface for Shifted {
+    type Error = String; // a test model: its messages are all it needs
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [Variable<Shifted>] = &[
         Variable::real_input("u1", 1, None, "", |m| m.0.u[0], |m, v| m.0.u[0] = v),
@@ -84,7 +85,6 @@ impl Interface for Shifted {
 }
 
 impl FmuModel for Shifted {
-    type Error = String; // a test model: its messages are all it needs
     const REAL_BLOCKS: &'static [RealBlock<Self>] =
         &[RealBlock { first_vr: 1, len: 2, get: |m| &m.0.u[1..3], get_mut: |m| &mut m.0.u[1..3] }];
     fn exit_initialization(&mut self, _t: f64) -> Result<(), String> {

@@ -28,6 +28,7 @@ impl Default for Counter {
 type V = Variable<Counter>;
 
 impl Interface for Counter {
+    type Error = String; // a test model: its messages are all it needs
     const INFO: ModelInfo = ModelInfo {
         model_name: "Counter",
         model_identifier: "Counter",
@@ -60,7 +61,6 @@ impl Interface for Counter {
 }
 
 impl FmuModel for Counter {
-    type Error = String; // a test model: its messages are all it needs
     fn exit_initialization(&mut self, _t: f64) -> Result<(), String> {
         if self.gain <= 0.0 {
             return Err(format!("parameter gain = {} must be > 0", self.gain));

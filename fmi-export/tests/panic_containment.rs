@@ -13,12 +13,12 @@ struct Panicky {
 }
 
 impl Interface for Panicky {
+    type Error = String; // a test model: its messages are all it needs
     const INFO: ModelInfo = ModelInfo::named("Panicky");
     const VARIABLES: &'static [Variable<Self>] = &[Variable::real_output("x", 1, None, "", |m: &Panicky| m.x)];
 }
 
 impl FmuModel for Panicky {
-    type Error = String; // a test model: its messages are all it needs
     fn exit_initialization(&mut self, _: f64) -> Result<(), String> {
         Ok(())
     }

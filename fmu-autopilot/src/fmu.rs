@@ -76,6 +76,7 @@ const REF_DEPS: Deps = Deps::On(&["x", "y", "z", "psi"]);
 const NO_INPUTS: Deps = Deps::On(&[]);
 
 impl Interface for MracAutopilotFmu {
+    type Error = AutopilotError;
     const INFO: ModelInfo = ModelInfo {
         model_name: "MracAutopilot",
         model_identifier: "MracAutopilot",
@@ -148,7 +149,7 @@ impl Interface for MracAutopilotFmu {
         V::real_parameter("d_lin_N_hat0", 118, Some("kg.m2/s"), "Initial linear yaw damping estimate (extended regressor)", |m| m.autopilot.config.yaw.d_lin_hat0, |m, v| m.autopilot.config.yaw.d_lin_hat0 = v),
         V::real_parameter("W_minus_B_hat0", 119, Some("N"), "Initial weight-minus-buoyancy estimate (extended regressor)", |m| m.autopilot.config.heave.w_minus_b_hat0, |m, v| m.autopilot.config.heave.w_minus_b_hat0 = v),
         // --- the estimation law (docs/model.md, "Estimation") ---
-        V::string_parameter(ADAPTATION_LAW, 150, "Adaptation law: gradient (the paper's eq. 5), composite (Slotine-Li, least squares) or concurrent (Chowdhary-Johnson, history stack)", |m| m.autopilot.config.estimation.law.name().to_string(), |m, s| m.autopilot.config.set_law(s).map_err(|e| e.to_string())),
+        V::string_parameter(ADAPTATION_LAW, 150, "Adaptation law: gradient (the paper's eq. 5), composite (Slotine-Li, least squares) or concurrent (Chowdhary-Johnson, history stack)", |m| m.autopilot.config.estimation.law.name().to_string(), |m, s| m.autopilot.config.set_law(s).map_err(AutopilotError::from)),
         V::boolean_parameter("extended_regressor", 151, "Estimate linear damping in each DOF and W-B in heave too (the plant's structure)", |m| m.autopilot.config.estimation.extended_regressor, |m, v| m.autopilot.config.estimation.extended_regressor = v),
         V::boolean_parameter("projection", 152, "Keep every estimate within its bounds *_hat_min, *_hat_max", |m| m.autopilot.config.estimation.projection, |m, v| m.autopilot.config.estimation.projection = v),
         V::real_parameter("filter_time_constant", 153, Some("s"), "Time constant of the regressor's low-pass filter (0: none)", |m| m.autopilot.config.estimation.filter_time_constant, |m, v| m.autopilot.config.estimation.filter_time_constant = v),
@@ -185,7 +186,7 @@ impl Interface for MracAutopilotFmu {
         V::real_parameter("turn_accel", 123, Some("rad/s2"), "Acceleration α of the turn LSPB", |m| m.autopilot.config.guidance.turn_accel, |m, v| m.autopilot.config.guidance.turn_accel = v),
         V::real_parameter("acceptance_radius", 124, Some("m"), "Radius of the acceptance sphere around a way-point", |m| m.autopilot.config.guidance.acceptance_radius, |m, v| m.autopilot.config.guidance.acceptance_radius = v),
         V::real_parameter("lookahead", 125, Some("m"), "Line-of-sight look-ahead distance Δ", |m| m.autopilot.config.guidance.lookahead, |m, v| m.autopilot.config.guidance.lookahead = v),
-        V::string_parameter("waypoints", 130, "Way-points \"x,y,z; x,y,z; ...\" in NED metres; the first is the start", |m| m.autopilot.config.waypoints_text.clone(), |m, s| m.autopilot.config.set_waypoints(s).map_err(|e| e.to_string())),
+        V::string_parameter("waypoints", 130, "Way-points \"x,y,z; x,y,z; ...\" in NED metres; the first is the start", |m| m.autopilot.config.waypoints_text.clone(), |m, s| m.autopilot.config.set_waypoints(s).map_err(AutopilotError::from)),
         // --- actuator limits (off by default) ---
         V::boolean_parameter("actuator_limits", 140, "Saturate |tau| at tau_max per DOF", |m| m.autopilot.config.actuator_limits, |m, v| m.autopilot.config.actuator_limits = v),
         V::real_parameter("tau_max_X", 141, Some("N"), "Surge force limit", |m| m.autopilot.config.surge.tau_max, |m, v| m.autopilot.config.surge.tau_max = v),
@@ -229,8 +230,6 @@ impl FmuModel for MracAutopilotFmu {
         RealBlock { first_vr: 1, len: 6, get: |m| m.meas.eta.as_slice(), get_mut: |m| m.meas.eta.as_mut_slice() },
         RealBlock { first_vr: 7, len: 6, get: |m| m.meas.nu.as_slice(), get_mut: |m| m.meas.nu.as_mut_slice() },
     ];
-
-    type Error = AutopilotError;
 
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), AutopilotError> {
         self.autopilot.config.validate()?;

@@ -66,6 +66,7 @@ pub const SIGMAS: [(&str, usize); 9] = [
 type V = Variable<GannetNavigationFmu>;
 
 impl Interface for GannetNavigationFmu {
+    type Error = NavigationError;
     const INFO: ModelInfo = ModelInfo {
         model_name: "GannetNavigation",
         model_identifier: "GannetNavigation",
@@ -185,8 +186,6 @@ impl FmuModel for GannetNavigationFmu {
     /// The estimate (30..=41): one copy.
     const REAL_BLOCKS: &'static [RealBlock<Self>] =
         &[RealBlock { first_vr: 30, len: 12, get: |m| &m.estimate, get_mut: |m| &mut m.estimate }];
-
-    type Error = NavigationError;
 
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), NavigationError> {
         self.params.validate()?;

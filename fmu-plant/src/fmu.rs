@@ -28,6 +28,7 @@ type V = Variable<GannetPlantFmu>;
 const NO_INPUTS: Deps = Deps::On(&[]);
 
 impl Interface for GannetPlantFmu {
+    type Error = PlantError;
     const INFO: ModelInfo = ModelInfo {
         model_name: "GannetPlant",
         model_identifier: "GannetPlant",
@@ -180,8 +181,6 @@ impl FmuModel for GannetPlantFmu {
         RealBlock { first_vr: 10, len: 6, get: |m| m.plant.eta.as_slice(), get_mut: |m| m.plant.eta.as_mut_slice() },
         RealBlock { first_vr: 16, len: 6, get: |m| m.plant.nu.as_slice(), get_mut: |m| m.plant.nu.as_mut_slice() },
     ];
-
-    type Error = PlantError;
 
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), PlantError> {
         self.plant.params.validate()?;

@@ -101,6 +101,7 @@ macro_rules! table {
 }
 
 impl Interface for GannetSensorsFmu {
+    type Error = SensorsError;
     const INFO: ModelInfo = ModelInfo {
         model_name: "GannetSensors",
         model_identifier: "GannetSensors",
@@ -214,8 +215,6 @@ impl FmuModel for GannetSensorsFmu {
 
     /// The sensors switched on at the start time, each channel's turn-on
     /// bias drawn from the seed.
-    type Error = SensorsError;
-
     fn exit_initialization(&mut self, start_time: f64) -> Result<(), SensorsError> {
         self.params.validate()?;
         self.sensors = Sensors::new(self.params, start_time);

@@ -76,6 +76,7 @@ macro_rules! table {
 }
 
 impl Interface for GannetThrustersFmu {
+    type Error = ThrusterError;
     const INFO: ModelInfo = ModelInfo {
         model_name: "GannetThrusters",
         model_identifier: "GannetThrusters",
@@ -136,8 +137,6 @@ impl FmuModel for GannetThrustersFmu {
         RealBlock { first_vr: 10, len: 6, get: |m| m.tau.as_slice(), get_mut: |m| m.tau.as_mut_slice() },
         RealBlock { first_vr: 16, len: 5, get: |m| &m.thrusters.thrust, get_mut: |m| &mut m.thrusters.thrust },
     ];
-
-    type Error = ThrusterError;
 
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), ThrusterError> {
         self.thrusters.params.validate()?;

@@ -96,6 +96,10 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 /// Implemented by every model that is exported as an FMU: its identity and
 /// its variable table. `Default` gives the start values.
 pub trait Interface: Default + Sized + 'static {
+    /// Why the model refuses a value or a call: its own typed error, whose
+    /// `Display` is the reason the FMI layer logs. A String variable's
+    /// setter returns it; the FMI layer's calls too (`FmuModel`).
+    type Error: std::fmt::Display;
     const INFO: ModelInfo;
     const VARIABLES: &'static [Variable<Self>];
     /// Continuous-time states, for Model Exchange; none by default (the

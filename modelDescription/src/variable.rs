@@ -1,5 +1,7 @@
 //! The variable table's row type.
 
+use crate::Interface;
+
 /// FMI 2.0 `causality`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Causality {
@@ -64,7 +66,7 @@ impl Initial {
 
 /// How the code reads and writes a variable of model `M`, with its type.
 /// A variable without a setter cannot be set through FMI.
-pub enum Access<M> {
+pub enum Access<M: Interface> {
     Real {
         unit: Option<&'static str>,
         get: fn(&M) -> f64,
@@ -78,8 +80,8 @@ pub enum Access<M> {
         get: fn(&M) -> bool,
         set: Option<fn(&mut M, bool)>,
     },
-    /// String setters may refuse a value (e.g. a malformed way-point list);
-    /// the error text says where the fault is.
+    /// String setters may refuse a value (e.g. a malformed way-point list)
+    /// with the model's error, which says where the fault is.
     String {
         get: fn(&M) -> String,
         set: Option<StringSetter<M>>,
@@ -87,8 +89,8 @@ pub enum Access<M> {
 }
 
 /// A String variable's setter: the model refuses a value it cannot take
-/// with the reason its instance logs.
-pub type StringSetter<M> = fn(&mut M, &str) -> Result<(), String>;
+/// with its own error ([`Interface::Error`]), the reason its instance logs.
+pub type StringSetter<M> = fn(&mut M, &str) -> Result<(), <M as Interface>::Error>;
 
 /// The four FMI 2.0 scalar types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -120,7 +122,7 @@ pub enum Deps {
 }
 
 /// One row of the table: a scalar variable.
-pub struct Variable<M> {
+pub struct Variable<M: Interface> {
     pub name: &'static str,
     pub value_reference: u32,
     pub description: &'static str,
@@ -138,7 +140,7 @@ pub struct Variable<M> {
     pub range: Option<(f64, f64)>,
 }
 
-impl<M> Variable<M> {
+impl<M: Interface> Variable<M> {
     pub fn var_type(&self) -> VariableType {
         match self.access {
             Access::Real { .. } => VariableType::Real,
@@ -193,7 +195,7 @@ impl<M> Variable<M> {
 }
 
 /// Constructors that keep a model's table short and readable.
-impl<M> Variable<M> {
+impl<M: Interface> Variable<M> {
     const fn row(
         name: &'static str,
         value_reference: u32,
@@ -321,7 +323,7 @@ impl<M> Variable<M> {
         vr: u32,
         description: &'static str,
         get: fn(&M) -> String,
-        set: fn(&mut M, &str) -> Result<(), String>,
+        set: StringSetter<M>,
     ) -> Self {
         let access = Access::String { get, set: Some(set) };
         Self::row(name, vr, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)

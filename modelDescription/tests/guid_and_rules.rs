@@ -13,6 +13,7 @@ macro_rules! model {
             b: f64,
         }
         impl Interface for $name {
+            type Error = std::convert::Infallible;
             const INFO: ModelInfo = ModelInfo::named("T");
             const VARIABLES: &'static [Variable<Self>] = $vars;
         }
@@ -85,6 +86,7 @@ struct WithState {
     b: f64,
 }
 impl Interface for WithState {
+    type Error = std::convert::Infallible;
     const INFO: ModelInfo = ModelInfo::named("S");
     const VARIABLES: &'static [Variable<Self>] =
         &[Variable::real_output("b", 2, Some("m"), "", |m: &WithState| m.b).output_deps(Deps::On(&[]))];

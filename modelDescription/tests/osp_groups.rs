@@ -16,6 +16,7 @@ macro_rules! with_groups {
         #[derive(Default)]
         struct $name(Body);
         impl Interface for $name {
+            type Error = std::convert::Infallible;
             const INFO: ModelInfo = ModelInfo::named("T");
             const VARIABLES: &'static [Variable<Self>] = &[
                 Variable::real_input("f", 1, Some("N"), "", |m: &$name| m.0.f, |m: &mut $name, v| m.0.f = v),

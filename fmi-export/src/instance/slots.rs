@@ -49,7 +49,7 @@ pub(super) fn put<T>(v: &mut Vec<Option<T>>, vr: u32, x: T) {
     v[vr] = Some(x);
 }
 
-impl<M> Slots<M> {
+impl<M: model_description::Interface> Slots<M> {
     pub(super) fn new(vars: &[Variable<M>], blocks: &[RealBlock<M>]) -> Self {
         let mut s = Slots { real: Vec::new(), integer: Vec::new(), boolean: Vec::new(), string: Vec::new() };
         for (i, v) in vars.iter().enumerate() {
