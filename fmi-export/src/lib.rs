@@ -15,6 +15,7 @@
 
 #![deny(unsafe_op_in_unsafe_fn)]
 
+mod error;
 #[doc(hidden)]
 pub mod ffi;
 pub mod fmi2;
@@ -25,6 +26,7 @@ mod snapshot;
 pub use snapshot::Snapshot;
 mod uri;
 
+pub use error::{BlockAt, Error};
 pub use instance::{DiscreteStates, Kind};
 pub use model::{check_real_blocks, Events, FmuModel, RealBlock};
 pub use uri::resource_dir_from_uri;

@@ -1,5 +1,6 @@
 //! The trait a model implements to be exported as an FMU.
 
+use crate::error::{BlockAt, Error};
 use model_description::Interface;
 use serde::{de::DeserializeOwned, Serialize};
 
@@ -37,42 +38,39 @@ impl<M> RealBlock<M> {
 /// block holds, and the table's setter (if any) changes the model exactly
 /// as writing the block does (compared in the FMU state's serialized form).
 /// No two blocks overlap.
-pub fn check_real_blocks<M: FmuModel>() -> Result<(), String> {
+pub fn check_real_blocks<M: FmuModel>() -> Result<(), Error> {
     use model_description::Access;
-    let bytes = |m: &M| postcard::to_stdvec(m).map_err(|e| e.to_string());
+    let bytes = |m: &M| postcard::to_stdvec(m).map_err(Error::ModelBytes);
     for (k, b) in M::REAL_BLOCKS.iter().enumerate() {
-        let at =
-            |i: u32| format!("block {k} (value references {}..={}), element {i}", b.first_vr, b.first_vr + b.len - 1);
-        if (b.get)(&M::default()).len() != b.len as usize {
-            return Err(format!("{}: the slice has {} elements", at(0), (b.get)(&M::default()).len()));
+        let at = |element: u32| BlockAt { block: k, first_vr: b.first_vr, last_vr: b.first_vr + b.len - 1, element };
+        let len = (b.get)(&M::default()).len();
+        if len != b.len as usize {
+            return Err(Error::BlockLength { at: at(0), len });
         }
-        if let Some(o) = M::REAL_BLOCKS[..k].iter().position(|c| (b.first_vr..b.first_vr + b.len).any(|vr| c.holds(vr)))
+        if let Some(other) =
+            M::REAL_BLOCKS[..k].iter().position(|c| (b.first_vr..b.first_vr + b.len).any(|vr| c.holds(vr)))
         {
-            return Err(format!("{} overlaps block {o}", at(0)));
+            return Err(Error::BlockOverlap { at: at(0), other });
         }
         for i in 0..b.len {
             let vr = b.first_vr + i;
             let Some(v) =
                 M::VARIABLES.iter().find(|v| v.value_reference == vr && matches!(v.access, Access::Real { .. }))
             else {
-                return Err(format!("{}: no Real variable has value reference {vr}", at(i)));
+                return Err(Error::BlockNoVariable { at: at(i), vr });
             };
             let Access::Real { get, set, .. } = &v.access else { unreachable!() };
             let value = 1.25 + f64::from(i);
             let mut m = M::default();
             (b.get_mut)(&mut m)[i as usize] = value;
             if get(&m) != value {
-                return Err(format!("{}: `{}` reads {} where the block holds {value}", at(i), v.name, get(&m)));
+                return Err(Error::BlockReads { at: at(i), variable: v.name, reads: get(&m), holds: value });
             }
             if let Some(set) = set {
                 let mut by_table = M::default();
                 set(&mut by_table, value);
                 if bytes(&by_table)? != bytes(&m)? {
-                    return Err(format!(
-                        "{}: setting `{}` changes the model otherwise than writing the block",
-                        at(i),
-                        v.name
-                    ));
+                    return Err(Error::BlockSetter { at: at(i), variable: v.name });
                 }
             }
         }

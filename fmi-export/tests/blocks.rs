@@ -4,7 +4,7 @@
 //! block that disagrees with the table is caught by `check_real_blocks`.
 
 use fmi_export::instance::{Instance, LogSink, Status};
-use fmi_export::{check_real_blocks, Events, FmuModel, RealBlock};
+use fmi_export::{check_real_blocks, BlockAt, Error, Events, FmuModel, RealBlock};
 use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -116,7 +116,9 @@ fn the_blocks_agree_with_the_table() {
 #[test]
 fn a_block_off_by_one_reference_is_caught() {
     let e = check_real_blocks::<Shifted>().unwrap_err();
-    assert!(e.contains("block 0") && e.contains("`u1` reads 0 where the block holds 1.25"), "{e}");
+    assert!(matches!(e, Error::BlockReads { at: BlockAt { block: 0, .. }, variable: "u1", .. }), "{e:?}");
+    let e = e.to_string();
+    assert!(e.starts_with("block 0") && e.contains("`u1` reads 0 where the block holds 1.25"), "{e}");
 }
 
 #[test]

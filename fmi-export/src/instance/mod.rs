@@ -96,6 +96,14 @@ impl Fail {
     }
 }
 
+/// The export layer's own error as a refused call: `Error`, its text the
+/// reason.
+impl From<crate::Error> for Fail {
+    fn from(e: crate::Error) -> Self {
+        Fail::error(e.to_string())
+    }
+}
+
 pub type CallResult<T = ()> = Result<T, Fail>;
 
 pub struct Instance<M: FmuModel> {

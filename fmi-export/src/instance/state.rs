@@ -29,10 +29,10 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn serialize_state(&self, s: &Snapshot<M>) -> CallResult<Vec<u8>> {
-        s.to_bytes().map_err(Fail::error)
+        s.to_bytes().map_err(Fail::from)
     }
 
     pub fn deserialize_state(&self, bytes: &[u8]) -> CallResult<Snapshot<M>> {
-        Snapshot::from_bytes(bytes, &self.guid).map_err(Fail::error)
+        Snapshot::from_bytes(bytes, &self.guid).map_err(Fail::from)
     }
 }
