@@ -5,7 +5,7 @@
 //! the masters too; and the checks refuse a binary tampered with. Run after
 //! `cargo run --release -p packaging` (scripts/test.sh does).
 
-use packaging::binaries::{self, Arch, BinaryError, Format, Signature, GLIBC_FLOOR, LINUX_LIBRARIES};
+use packaging::binaries::{self, Arch, BinaryError, Format, Signature, SignatureFault, GLIBC_FLOOR, LINUX_LIBRARIES};
 use packaging::{Packed, Standard};
 use std::io::Read;
 use std::path::PathBuf;
@@ -165,9 +165,10 @@ fn the_checks_refuse_a_library_tampered_with() {
     let arm = read(&archive, "binaries/aarch64-darwin/GannetPlant.dylib");
     let mut flipped = arm.clone();
     flipped[arm.len() / 3] ^= 1;
-    assert!(
-        matches!(check("aarch64-darwin", &flipped), Err(BinaryError::BadSignature { arch: Arch::Aarch64, reason }) if reason.contains("does not match"))
-    );
+    assert!(matches!(
+        check("aarch64-darwin", &flipped),
+        Err(BinaryError::BadSignature { arch: Arch::Aarch64, reason: SignatureFault::PageHash { .. } })
+    ));
     // an install name that is a path
     let moved = patched(&arm, b"@rpath/libGannetPlant", b"/rpath/libGannetPlant");
     assert!(matches!(check("aarch64-darwin", &moved), Err(BinaryError::InstallName { .. })));

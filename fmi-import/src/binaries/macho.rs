@@ -40,7 +40,34 @@ pub enum Signature {
         pages: usize,
         ad_hoc: bool,
     },
-    Invalid(String),
+    Invalid(SignatureFault),
+}
+
+/// Why an embedded code signature is not valid.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum SignatureFault {
+    #[error("the signature lies beyond the end of the file")]
+    BeyondEnd,
+    #[error("the signature is truncated")]
+    Truncated,
+    #[error("no embedded-signature superblob")]
+    NoSuperblob,
+    #[error("no CodeDirectory")]
+    NoCodeDirectory,
+    #[error("the CodeDirectory has a wrong magic")]
+    WrongMagic,
+    /// Page hashes of another kind or size than SHA-256's 32 bytes.
+    #[error("hash type {hash_type} (size {hash_size}), not SHA-256")]
+    HashType { hash_type: u8, hash_size: usize },
+    /// The signed range is not the code before the signature.
+    #[error("it covers {covers} bytes, but the code ends at {code_end}")]
+    Coverage { covers: usize, code_end: usize },
+    #[error("{hashes} page hashes for {pages} pages")]
+    PageCount { hashes: usize, pages: usize },
+    /// A page of code whose SHA-256 is not the one recorded: the binary
+    /// changed after it was signed.
+    #[error("page {page} (bytes {start}..{end}) does not match its hash")]
+    PageHash { page: usize, start: usize, end: usize },
 }
 
 /// The Mach-O parts of a slice's description.
@@ -178,19 +205,18 @@ fn verify_signature(bytes: &[u8], off: usize, size: usize) -> Signature {
     }
 }
 
-fn check_code_directory(bytes: &[u8], off: usize, size: usize) -> Result<Signature, String> {
+fn check_code_directory(bytes: &[u8], off: usize, size: usize) -> Result<Signature, SignatureFault> {
     use sha2::{Digest, Sha256};
-    let blob = bytes.get(off..off.saturating_add(size)).ok_or("the signature lies beyond the end of the file")?;
-    let short = || "the signature is truncated".to_string();
+    let blob = bytes.get(off..off.saturating_add(size)).ok_or(SignatureFault::BeyondEnd)?;
     if be32(blob, 0) != Some(CSMAGIC_EMBEDDED_SIGNATURE) {
-        return Err("no embedded-signature superblob".into());
+        return Err(SignatureFault::NoSuperblob);
     }
-    let count = be32(blob, 8).ok_or_else(short)? as usize;
+    let count = be32(blob, 8).ok_or(SignatureFault::Truncated)? as usize;
     let mut directory = None;
     let mut certificate = false;
     for i in 0..count.min(64) {
-        let kind = be32(blob, 12 + 8 * i).ok_or_else(short)?;
-        let at = be32(blob, 16 + 8 * i).ok_or_else(short)? as usize;
+        let kind = be32(blob, 12 + 8 * i).ok_or(SignatureFault::Truncated)?;
+        let at = be32(blob, 16 + 8 * i).ok_or(SignatureFault::Truncated)? as usize;
         match kind {
             CSSLOT_CODEDIRECTORY => directory = Some(at),
             // an empty CMS wrapper is what an ad-hoc signature carries
@@ -198,33 +224,33 @@ fn check_code_directory(bytes: &[u8], off: usize, size: usize) -> Result<Signatu
             _ => {}
         }
     }
-    let cd = &blob[directory.ok_or("no CodeDirectory")?..];
+    let cd = &blob[directory.ok_or(SignatureFault::NoCodeDirectory)?..];
     if be32(cd, 0) != Some(CSMAGIC_CODEDIRECTORY) {
-        return Err("the CodeDirectory has a wrong magic".into());
+        return Err(SignatureFault::WrongMagic);
     }
-    let flags = be32(cd, 12).ok_or_else(short)?;
-    let hash_offset = be32(cd, 16).ok_or_else(short)? as usize;
-    let code_slots = be32(cd, 28).ok_or_else(short)? as usize;
-    let code_limit = be32(cd, 32).ok_or_else(short)? as usize;
+    let flags = be32(cd, 12).ok_or(SignatureFault::Truncated)?;
+    let hash_offset = be32(cd, 16).ok_or(SignatureFault::Truncated)? as usize;
+    let code_slots = be32(cd, 28).ok_or(SignatureFault::Truncated)? as usize;
+    let code_limit = be32(cd, 32).ok_or(SignatureFault::Truncated)? as usize;
     let (hash_size, hash_type, page_log2) = match cd.get(36..40) {
         Some(h) => (h[0] as usize, h[1], h[3]),
-        None => return Err(short()),
+        None => return Err(SignatureFault::Truncated),
     };
     if hash_type != CS_HASHTYPE_SHA256 || hash_size != 32 {
-        return Err(format!("hash type {hash_type} (size {hash_size}), not SHA-256"));
+        return Err(SignatureFault::HashType { hash_type, hash_size });
     }
     if code_limit != off {
-        return Err(format!("it covers {code_limit} bytes, but the code ends at {off}"));
+        return Err(SignatureFault::Coverage { covers: code_limit, code_end: off });
     }
     let page = if page_log2 == 0 { code_limit.max(1) } else { 1usize << page_log2 };
     if code_slots != code_limit.div_ceil(page) {
-        return Err(format!("{code_slots} page hashes for {} pages", code_limit.div_ceil(page)));
+        return Err(SignatureFault::PageCount { hashes: code_slots, pages: code_limit.div_ceil(page) });
     }
     for (i, chunk) in bytes[..code_limit].chunks(page).enumerate() {
         let at = hash_offset + i * hash_size;
-        let stored = cd.get(at..at + hash_size).ok_or_else(short)?;
+        let stored = cd.get(at..at + hash_size).ok_or(SignatureFault::Truncated)?;
         if Sha256::digest(chunk)[..] != *stored {
-            return Err(format!("page {i} (bytes {}..{}) does not match its hash", i * page, i * page + chunk.len()));
+            return Err(SignatureFault::PageHash { page: i, start: i * page, end: i * page + chunk.len() });
         }
     }
     Ok(Signature::Valid { pages: code_slots, ad_hoc: flags & CS_ADHOC != 0 && !certificate })
@@ -245,7 +271,8 @@ mod tests {
     #[test]
     fn a_blob_that_is_not_a_signature_is_invalid() {
         let bytes = vec![0u8; 64];
-        assert!(matches!(verify_signature(&bytes, 32, 32), Signature::Invalid(r) if r.contains("superblob")));
-        assert!(matches!(verify_signature(&bytes, 48, 32), Signature::Invalid(r) if r.contains("beyond")));
+        assert_eq!(verify_signature(&bytes, 32, 32), Signature::Invalid(SignatureFault::NoSuperblob));
+        assert_eq!(verify_signature(&bytes, 48, 32), Signature::Invalid(SignatureFault::BeyondEnd));
+        assert_eq!(SignatureFault::BeyondEnd.to_string(), "the signature lies beyond the end of the file");
     }
 }

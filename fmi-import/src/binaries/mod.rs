@@ -20,7 +20,7 @@ use crate::Standard;
 use std::collections::BTreeSet;
 use std::fmt;
 
-pub use macho::{MacOsVersion, Signature};
+pub use macho::{MacOsVersion, Signature, SignatureFault};
 
 /// The oldest glibc our Linux binaries must load on (manylinux2014).
 pub const GLIBC_FLOOR: GlibcVersion = GlibcVersion(2, 17);
@@ -207,7 +207,7 @@ pub enum BinaryError {
     )]
     Unsigned { arch: Arch },
     #[error("{arch}: invalid code signature: {reason}")]
-    BadSignature { arch: Arch, reason: String },
+    BadSignature { arch: Arch, reason: SignatureFault },
     #[error("is cut short: its headers describe {extent} bytes, the file holds {size}")]
     Truncated { extent: u64, size: u64 },
     #[error("is a {found_format} {found_arch} binary; this machine loads {host_format} {host_arch} ones")]
