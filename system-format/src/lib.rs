@@ -22,8 +22,8 @@ pub mod values;
 
 pub use file::{InstanceSpec, SystemFile};
 pub use resolve::{
-    did_you_mean, is_due, not_a_time, resolve, resolve_with, settable, Event, Interface, Model, Overrides, Port,
-    Resolved, Solver, Var,
+    did_you_mean, is_due, nearest, not_a_time, resolve, resolve_with, settable, Event, Interface, Model, Overrides,
+    Port, Resolved, Solver, Var,
 };
-pub use source::{Error, Location, Source};
+pub use source::{Error, Location, Source, Unresolved};
 pub use values::{value_for, value_from_text, Causality, Value, VarType};

@@ -4,7 +4,7 @@
 //! file.
 
 use crate::file::{ByName, SystemFile};
-use crate::source::{Error, Source};
+use crate::source::{Error, Source, Unresolved};
 pub use crate::values::{value_for, value_from_text, Causality, Value, VarType};
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -152,6 +152,12 @@ fn position<V: Var>(vars: &[V], name: &str) -> Option<usize> {
 /// swapped), if there is exactly one such; empty otherwise. Every "has no
 /// variable" and "unknown instance" message ends with it.
 pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> String {
+    nearest(name, candidates).map(|one| format!("; did you mean `{one}`?")).unwrap_or_default()
+}
+
+/// The one candidate that `name` nearly is (the same but for case, or one
+/// edit away), if exactly one is.
+pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let candidates: Vec<&str> = candidates.into_iter().collect();
     let by_case: Vec<&str> = candidates.iter().copied().filter(|c| c.eq_ignore_ascii_case(name)).collect();
     let near: Vec<&str> = if by_case.is_empty() {
@@ -160,8 +166,8 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
         by_case
     };
     match near.as_slice() {
-        [one] => format!("; did you mean `{one}`?"),
-        _ => String::new(),
+        [one] => Some(one),
+        _ => None,
     }
 }
 
@@ -177,15 +183,15 @@ pub fn not_a_time(t: f64) -> Option<String> {
 }
 
 /// `instance `inst` (Model) has no variable `name``, with a suggestion.
-fn no_variable<V: Var>(inst: &str, m: &Model<'_, V>, name: &str) -> String {
-    let hint = did_you_mean(name, m.vars.iter().map(|v| v.name()));
-    format!("instance `{inst}` ({}) has no variable `{name}`{hint}", m.model_name)
+fn no_variable<V: Var>(inst: &str, m: &Model<'_, V>, name: &str) -> Unresolved {
+    let suggestion = nearest(name, m.vars.iter().map(|v| v.name())).map(str::to_string);
+    Unresolved::NoVariable { instance: inst.into(), model: m.model_name.to_string(), name: name.into(), suggestion }
 }
 
 /// `unknown instance `inst`` with the instances, and a suggestion.
-fn no_instance(inst: &str, names: &[String]) -> String {
-    let hint = did_you_mean(inst, names.iter().map(String::as_str));
-    format!("unknown instance `{inst}` (instances: {}){hint}", names.join(", "))
+fn no_instance(inst: &str, names: &[String]) -> Unresolved {
+    let suggestion = nearest(inst, names.iter().map(String::as_str)).map(str::to_string);
+    Unresolved::UnknownInstance { name: inst.into(), instances: names.to_vec(), suggestion }
 }
 
 /// Values given outside the file, e.g. on the command line; they take the
@@ -260,7 +266,8 @@ pub fn resolve_with<V: Var>(
         r.record_every = n;
     }
     for (target, text) in &overrides.sets {
-        let fail = |message: String| Error::Argument { argument: format!("--set {target}={text}"), message };
+        let fail =
+            |fault| Error::UnresolvedArgument { argument: format!("--set {target}={text}"), fault: Box::new(fault) };
         let (port, value) = parameter_from_text(models, &r.instances, target, text).map_err(fail)?;
         let origin = format!("--set {target}={text}");
         match r.parameters.iter().position(|(p, _)| *p == port) {
@@ -280,17 +287,21 @@ fn parameter_from_text<V: Var>(
     names: &[String],
     target: &str,
     text: &str,
-) -> Result<(Port, Value), String> {
-    let (inst, name) = target.split_once('.').ok_or_else(|| format!("`{target}` is not `instance.variable`"))?;
+) -> Result<(Port, Value), Unresolved> {
+    let (inst, name) =
+        target.split_once('.').ok_or_else(|| Unresolved::NotInstanceVariable { target: target.to_string() })?;
     let instance = names.iter().position(|n| n == inst).ok_or_else(|| no_instance(inst, names))?;
     let m = &models[instance];
     let var = position(m.vars, name).ok_or_else(|| no_variable(inst, m, name))?;
     let v = &m.vars[var];
     if !v.settable() {
-        return Err(format!("`{target}` is not a parameter or input"));
+        return Err(Unresolved::NotSettable { target: target.to_string() });
     }
-    let value = value_from_text(v.ty(), v.fixed_elements(), text)
-        .ok_or_else(|| format!("`{target}` is {}; `{text}` is not one", v.type_name()))?;
+    let value = value_from_text(v.ty(), v.fixed_elements(), text).ok_or_else(|| Unresolved::NotOfType {
+        target: target.to_string(),
+        type_name: v.type_name(),
+        text: text.to_string(),
+    })?;
     Ok((Port { instance, var }, value))
 }
 
@@ -358,7 +369,7 @@ impl<V: Var> Resolver<'_, '_, V> {
             )
         })?;
         let m = &self.models[instance];
-        let var = position(m.vars, name).ok_or_else(|| src.error(text.span(), no_variable(inst, m, name)))?;
+        let var = position(m.vars, name).ok_or_else(|| src.unresolved(text.span(), no_variable(inst, m, name)))?;
         Ok(Port { instance, var })
     }
 
@@ -372,7 +383,7 @@ impl<V: Var> Resolver<'_, '_, V> {
             for (key, value) in &inst.parameters {
                 let name = key.get_ref();
                 let Some(v) = position(m.vars, name) else {
-                    return src.err(key.span(), no_variable(&names[instance], m, name));
+                    return Err(src.unresolved(key.span(), no_variable(&names[instance], m, name)));
                 };
                 let p = Port { instance, var: v };
                 let var = self.var(p);
@@ -433,7 +444,10 @@ impl<V: Var> Resolver<'_, '_, V> {
                 let mut pairs = Vec::new();
                 for [from, to] in list {
                     let index = |n: &String| {
-                        names.iter().position(|x| x == n).ok_or_else(|| src.error(flag.span(), no_instance(n, names)))
+                        names
+                            .iter()
+                            .position(|x| x == n)
+                            .ok_or_else(|| src.unresolved(flag.span(), no_instance(n, names)))
                     };
                     let (a, b) = (index(from)?, index(to)?);
                     if a == b {
@@ -444,7 +458,7 @@ impl<V: Var> Resolver<'_, '_, V> {
                 pairs
             }
         };
-        connect_by_name(models, names, &pairs, connections).map_err(|m| src.error(flag.span(), m))
+        connect_by_name(models, names, &pairs, connections).map_err(|fault| src.unresolved(flag.span(), fault))
     }
 
     /// `stop_when`, `[output] record` and `interval` (in steps).
@@ -527,7 +541,7 @@ fn connect_by_name<V: Var>(
     names: &[String],
     pairs: &[(usize, usize)],
     connections: &mut Vec<(Port, Port)>,
-) -> Result<(), String> {
+) -> Result<(), Unresolved> {
     for (b, mb) in models.iter().enumerate() {
         let froms: Vec<usize> = pairs.iter().filter(|(_, to)| *to == b).map(|(from, _)| *from).collect();
         if froms.is_empty() {
@@ -552,14 +566,11 @@ fn connect_by_name<V: Var>(
                 [] => {}
                 [from] => connections.push((*from, to)),
                 many => {
-                    let who: Vec<&str> = many.iter().map(|p| names[p.instance].as_str()).collect();
-                    return Err(format!(
-                        "connect_by_name: input `{}.{}` matches outputs of several instances ({}); connect it \
-                         explicitly, or give connect_by_name the pairs of instances to connect",
-                        names[b],
-                        input.name(),
-                        who.join(", ")
-                    ));
+                    return Err(Unresolved::SeveralOutputs {
+                        instance: names[b].clone(),
+                        input: input.name().to_string(),
+                        outputs_of: many.iter().map(|p| names[p.instance].clone()).collect(),
+                    });
                 }
             }
         }

@@ -34,6 +34,46 @@ pub enum Error {
     /// A fault of the file as a whole (no single place).
     #[error("{}: {message}", path.display())]
     File { path: PathBuf, message: String },
+    /// A name or value that does not resolve, at a place in the file
+    /// (boxed, as in the next: errors pass up by value).
+    #[error("{at}: {fault}")]
+    Unresolved { at: Location, fault: Box<Unresolved> },
+    /// A name or value given outside the file (`--set`) that does not
+    /// resolve.
+    #[error("{argument}: {fault}")]
+    UnresolvedArgument { argument: String, fault: Box<Unresolved> },
+}
+
+/// A name that names no instance or variable, or a value its variable
+/// cannot take; a suggestion where one name is a near miss.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Unresolved {
+    #[error("`{target}` is not `instance.variable`")]
+    NotInstanceVariable { target: String },
+    /// `instances`: those of the file, in its order.
+    #[error("unknown instance `{name}` (instances: {}){}", instances.join(", "), hint(suggestion))]
+    UnknownInstance { name: String, instances: Vec<String>, suggestion: Option<String> },
+    /// `model`: the instance's model name.
+    #[error("instance `{instance}` ({model}) has no variable `{name}`{}", hint(suggestion))]
+    NoVariable { instance: String, model: String, name: String, suggestion: Option<String> },
+    #[error("`{target}` is not a parameter or input")]
+    NotSettable { target: String },
+    /// `text` is not a value of the variable's type (`type_name`).
+    #[error("`{target}` is {type_name}; `{text}` is not one")]
+    NotOfType { target: String, type_name: String, text: String },
+    /// `connect_by_name`: an input that outputs of several instances
+    /// (`outputs_of`) match.
+    #[error(
+        "connect_by_name: input `{instance}.{input}` matches outputs of several instances ({}); connect it \
+         explicitly, or give connect_by_name the pairs of instances to connect",
+        outputs_of.join(", ")
+    )]
+    SeveralOutputs { instance: String, input: String, outputs_of: Vec<String> },
+}
+
+/// `; did you mean `x`?`, or nothing.
+fn hint(suggestion: &Option<String>) -> String {
+    suggestion.as_ref().map(|s| format!("; did you mean `{s}`?")).unwrap_or_default()
 }
 
 /// A file's path and text.
@@ -55,6 +95,11 @@ impl Source<'_> {
     /// An error at a span.
     pub fn error(&self, span: Range<usize>, message: impl fmt::Display) -> Error {
         Error::At { at: self.at(span), message: message.to_string() }
+    }
+
+    /// A name or value that does not resolve, at a span.
+    pub fn unresolved(&self, span: Range<usize>, fault: Unresolved) -> Error {
+        Error::Unresolved { at: self.at(span), fault: Box::new(fault) }
     }
 
     pub fn err<T>(&self, span: Range<usize>, message: impl fmt::Display) -> Result<T, Error> {

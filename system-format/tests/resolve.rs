@@ -2,7 +2,10 @@
 //! typed values, and places (1-based line and column) in every refusal.
 
 use std::path::Path;
-use system_format::{resolve, Causality, Model, Port, Resolved, Source, SystemFile, Value, Var, VarType};
+use system_format::{
+    resolve_with, Causality, Error, Model, Overrides, Port, Resolved, Source, SystemFile, Unresolved, Value, Var,
+    VarType,
+};
 
 struct V(&'static str, Causality, VarType);
 
@@ -32,11 +35,15 @@ fn models() -> Vec<Vec<V>> {
 }
 
 fn read(text: &str, instances: &[usize]) -> Result<Resolved, String> {
+    read_with(text, instances, &Overrides::default()).map_err(|e| e.to_string())
+}
+
+fn read_with(text: &str, instances: &[usize], overrides: &Overrides) -> Result<Resolved, Error> {
     let path = Path::new("system.toml");
-    let file: SystemFile = Source { path, text }.parse().map_err(|e| e.to_string())?;
+    let file: SystemFile = Source { path, text }.parse()?;
     let all = models();
     let chosen: Vec<Model<'_, V>> = instances.iter().map(|&i| Model { model_name: "M", vars: &all[i] }).collect();
-    resolve(&file, &Source { path, text }, &chosen).map_err(|e| e.to_string())
+    resolve_with(&file, &Source { path, text }, &chosen, overrides)
 }
 
 const HEAD: &str = "[experiment]\nstop_time = 10.0\nstep = 0.1\n";
@@ -58,7 +65,14 @@ fn connect_by_name_takes_the_one_source_and_an_explicit_connection_wins() {
 fn an_ambiguous_input_is_refused_at_the_flag() {
     // two instances of model 1 both offer `u` to a.u
     let text = format!("{HEAD}connect_by_name = true\n[instances.a]\nfmu = \"a.fmu\"\n[instances.b]\nfmu = \"b.fmu\"\n[instances.b2]\nfmu = \"b.fmu\"\n");
-    let e = read(&text, &[0, 1, 1]).unwrap_err();
+    let e = read_with(&text, &[0, 1, 1], &Overrides::default()).unwrap_err();
+    assert!(
+        matches!(&e, Error::Unresolved { at, fault } if (at.line, at.column) == (4, 19)
+            && matches!(&**fault, Unresolved::SeveralOutputs { instance, input, outputs_of }
+                if instance == "a" && input == "u" && outputs_of == &["b", "b2"])),
+        "{e:?}"
+    );
+    let e = e.to_string();
     assert!(
         e.starts_with("system.toml:4:19: connect_by_name: input `a.u` matches outputs of several instances (b, b2)"),
         "{e}"
@@ -77,8 +91,39 @@ fn connect_by_name_pairs_connect_only_the_instances_they_name() {
     let text = format!(
         "{HEAD}connect_by_name = [[\"b\", \"A\"]]\n[instances.a]\nfmu = \"a.fmu\"\n[instances.b]\nfmu = \"b.fmu\"\n"
     );
-    let e = read(&text, &[0, 1]).unwrap_err();
+    let e = read_with(&text, &[0, 1], &Overrides::default()).unwrap_err();
+    let fault = Unresolved::UnknownInstance {
+        name: "A".into(),
+        instances: vec!["a".into(), "b".into()],
+        suggestion: Some("a".into()),
+    };
+    assert!(matches!(&e, Error::Unresolved { fault: f, .. } if **f == fault), "{e:?}");
+    let e = e.to_string();
     assert!(e.contains("unknown instance `A`") && e.contains("did you mean `a`?"), "{e}");
+}
+
+#[test]
+fn a_set_on_the_command_line_is_checked_as_a_parameter_of_the_file_is() {
+    let text = format!("{HEAD}[instances.a]\nfmu = \"a.fmu\"\n");
+    let set = |target: &str, value: &str| {
+        let overrides = Overrides { sets: vec![(target.into(), value.into())], ..Overrides::default() };
+        read_with(&text, &[0], &overrides)
+    };
+    let r = set("a.mass", "2.5").unwrap();
+    assert_eq!(r.parameters, vec![(Port { instance: 0, var: 2 }, Value::Real(2.5))]);
+    // the fault of a refused --set, which names the argument
+    let fault = |e: Error| match e {
+        Error::UnresolvedArgument { argument, fault } => (argument, *fault),
+        e => panic!("not an argument's fault: {e:?}"),
+    };
+    let e = set("a.mas", "2.5").unwrap_err();
+    assert_eq!(e.to_string(), "--set a.mas=2.5: instance `a` (M) has no variable `mas`; did you mean `mass`?");
+    let (argument, f) = fault(e);
+    assert_eq!(argument, "--set a.mas=2.5");
+    assert!(matches!(&f, Unresolved::NoVariable { suggestion: Some(s), .. } if s == "mass"), "{f:?}");
+    assert!(matches!(fault(set("a.u", "x").unwrap_err()).1, Unresolved::NotOfType { .. }));
+    assert!(matches!(fault(set("a.done", "1").unwrap_err()).1, Unresolved::NotSettable { .. }));
+    assert!(matches!(fault(set("mass", "1").unwrap_err()).1, Unresolved::NotInstanceVariable { .. }));
 }
 
 #[test]
