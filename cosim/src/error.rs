@@ -2,6 +2,7 @@
 //! formats them (`Display` is the message a user reads) and may match on
 //! the kind; every message names the file, line, instance or call at fault.
 
+use crate::fmu::{IntegrationError, Value};
 use std::path::PathBuf;
 use system_format::Location;
 
@@ -25,11 +26,13 @@ pub enum Error {
     #[error("{origin}: {error}")]
     Given { origin: String, error: Box<Error> },
     /// A value that does not fit the variable it is set to.
-    #[error("{instance}.{variable} {reason}")]
-    Value { instance: String, variable: String, reason: String },
-    /// The master's integrator for a Model Exchange FMU.
-    #[error("{0}")]
-    Integration(String),
+    #[error("{instance}.{variable} {fault}")]
+    Value { instance: String, variable: String, fault: ValueFault },
+    /// The master's integrator for a Model Exchange FMU. (The stepping
+    /// loop reports its failures as a `Call` of "the master's integrator",
+    /// the form fmi-import's calls take; this is the error as such.)
+    #[error(transparent)]
+    Integration(#[from] IntegrationError),
     /// Connections the engine cannot order or transfer.
     #[error("{0}")]
     Schedule(String),
@@ -40,6 +43,17 @@ pub enum Error {
     /// Ctrl-C: the rows up to `t` are kept.
     #[error("interrupted (Ctrl-C) at t = {t} s")]
     Interrupted { t: f64 },
+}
+
+/// Why a value does not fit the variable it is set to.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ValueFault {
+    /// A scalar (or an array's element) the variable's type cannot hold.
+    #[error("the value {0} does not fit")]
+    DoesNotFit(Value),
+    /// Another number of values than the variable's elements.
+    #[error("has {elements} elements; {given} values were given")]
+    Elements { elements: usize, given: usize },
 }
 
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -26,5 +26,5 @@ pub use system_format::source;
 pub mod stepping;
 pub mod system;
 
-pub use error::{Error, Result};
+pub use error::{Error, Result, ValueFault};
 pub use stepping::{columns, run, run_with, start, Clock, Ended, EndedBy, Outcome, Started, INTERRUPTED};

@@ -373,7 +373,12 @@ fn arrays_are_set_and_read_whole_and_structural_parameters_in_configuration_mode
     // an array of the wrong size is refused where the file gives it (its
     // size known once the structural parameters are set: before the run)
     let (mut sys, _d) = one(&fmu, "stop_time = 2.0\nstep = 1.0", "parameters = { u = [1.0, 2.0] }");
-    let e = cosim::start(&mut sys).err().expect("two values for three elements").to_string();
+    let e = cosim::start(&mut sys).err().expect("two values for three elements");
+    let elements = |e: &cosim::Error| {
+        matches!(e, cosim::Error::Value { fault: cosim::ValueFault::Elements { elements: 3, given: 2 }, .. })
+    };
+    assert!(matches!(&e, cosim::Error::Given { error, .. } if elements(error)), "{e:?}");
+    let e = e.to_string();
     assert!(e.contains("system.toml:6:20") && e.contains("m.u has 3 elements; 2 values were given"), "{e}");
     // a structural parameter is set in configuration mode, and the FMU's own
     // verdict reported with where the file gave it: this Reference FMU refuses

@@ -3,6 +3,7 @@
 //! the type the FMU expects, and 64-bit integers stay exact.
 
 use super::{Value, VarType};
+use crate::error::ValueFault;
 
 /// A run of values of one type.
 #[derive(Debug, Clone, PartialEq)]
@@ -151,8 +152,8 @@ impl Buffer {
     }
 
     /// The values of `value` (a scalar, or an array's elements) into a
-    /// buffer of `like`'s type; `Err` says why they do not fit.
-    pub fn from_value(like: &Buffer, value: &Value) -> Result<Buffer, String> {
+    /// buffer of `like`'s type; `Err` names the value that does not fit.
+    pub fn from_value(like: &Buffer, value: &Value) -> Result<Buffer, ValueFault> {
         let scalars: Vec<&Value> = match value {
             Value::Array(items) => items.iter().collect(),
             v => vec![v],
@@ -160,7 +161,7 @@ impl Buffer {
         let mut out = like.clone();
         out.resize(0);
         for v in scalars {
-            let wrong = || format!("the value {v} does not fit");
+            let wrong = || ValueFault::DoesNotFit(v.clone());
             macro_rules! int {
                 ($vec:ident, $t:ty) => {{
                     let n = match v {
@@ -217,5 +218,20 @@ impl Buffer {
             1 => scalar(0),
             n => Value::Array((0..n).map(scalar).collect()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_value_that_does_not_fit_is_named() {
+        let like = Buffer::U8(vec![0]);
+        assert_eq!(Buffer::from_value(&like, &Value::Integer(255)), Ok(Buffer::U8(vec![255])));
+        let e = Buffer::from_value(&like, &Value::Array(vec![Value::Integer(1), Value::Integer(256)])).unwrap_err();
+        assert_eq!(e, ValueFault::DoesNotFit(Value::Integer(256)));
+        assert_eq!(e.to_string(), "the value 256 does not fit");
+        assert!(matches!(Buffer::from_value(&Buffer::Bool(vec![]), &Value::Real(1.0)), Err(ValueFault::DoesNotFit(_))));
     }
 }

@@ -52,8 +52,10 @@ pub struct Integrated<I> {
     running: bool,
 }
 
-fn integration(reason: String) -> CallError {
-    CallError { call: "the master's integrator", status: Status::Error, reason: Some(reason) }
+/// A failure of the master's integrator as a failed call (fmi-import's
+/// `CallError`, whose reason is text): how the stepping loop reports it.
+fn integration(reason: impl std::fmt::Display) -> CallError {
+    CallError { call: "the master's integrator", status: Status::Error, reason: Some(reason.to_string()) }
 }
 
 /// The ODE view of an instance, for the solvers.
@@ -61,16 +63,16 @@ pub struct Ode<'a, I>(pub &'a mut I);
 
 impl<I: MeCalls> OdeSystem for Ode<'_, I> {
     #[inline]
-    fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> super::solver::Result<()> {
-        self.0.set_time(t).map_err(|e| e.to_string())?;
-        self.0.set_continuous_states(x).map_err(|e| e.to_string())?;
-        self.0.get_derivatives(dx).map_err(|e| e.to_string())
+    fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> CallResult {
+        self.0.set_time(t)?;
+        self.0.set_continuous_states(x)?;
+        self.0.get_derivatives(dx)
     }
 
-    fn indicators_at(&mut self, t: f64, x: &[f64], z: &mut [f64]) -> super::solver::Result<()> {
-        self.0.set_time(t).map_err(|e| e.to_string())?;
-        self.0.set_continuous_states(x).map_err(|e| e.to_string())?;
-        self.0.get_event_indicators(z).map_err(|e| e.to_string())
+    fn indicators_at(&mut self, t: f64, x: &[f64], z: &mut [f64]) -> CallResult {
+        self.0.set_time(t)?;
+        self.0.set_continuous_states(x)?;
+        self.0.get_event_indicators(z)
     }
 }
 

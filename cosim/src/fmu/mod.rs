@@ -15,11 +15,11 @@ mod solver;
 pub use buffer::{Buffer, Cell};
 pub use events::EVENT_TIME_TOLERANCE;
 pub use model_description::read::{ModelDescription, Variability};
-pub use solver::Tolerance;
+pub use solver::{Dopri5Fault, IntegrationError, Tolerance};
 pub use system_format::values::hex;
 pub use system_format::{did_you_mean, not_a_time, value_from_text, Causality, Interface, Solver, Value, Var, VarType};
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, ValueFault};
 use backend::Backend;
 use events::Integrated;
 use fmi_import::ffi::{fmi2, fmi3};
@@ -287,16 +287,16 @@ impl Fmu {
         }
     }
 
-    fn value_error(&self, var: &VarInfo, reason: String) -> Error {
-        Error::Value { instance: self.name.clone(), variable: var.name.clone(), reason }
+    fn value_error(&self, var: &VarInfo, fault: ValueFault) -> Error {
+        Error::Value { instance: self.name.clone(), variable: var.name.clone(), fault }
     }
 
     /// Set `value` (a scalar, or an array's elements) to `var`.
     pub fn set_value(&mut self, var: &VarInfo, value: &Value) -> Result<()> {
-        let buf = Buffer::from_value(&var.buffer(), value).map_err(|why| self.value_error(var, why))?;
+        let buf = Buffer::from_value(&var.buffer(), value).map_err(|fault| self.value_error(var, fault))?;
         if buf.len() != var.elements {
-            let why = format!("has {} elements; {} values were given", var.elements, buf.len());
-            return Err(self.value_error(var, why));
+            let fault = ValueFault::Elements { elements: var.elements, given: buf.len() };
+            return Err(self.value_error(var, fault));
         }
         self.set(&[var.vr], &buf, var.is_discrete()).map_err(|e| match e {
             Error::Call { instance, path, call, reason, .. } => {

@@ -9,18 +9,57 @@
 //! * `dopri5`: adaptive Dormand–Prince 5(4) from the `ode_solvers` crate,
 //!   restarted at every communication point (inputs jump there).
 
+use fmi_import::{CallError, CallResult};
+use ode_solvers::dop_shared::IntegrationError as Dop;
 use std::cell::RefCell;
 
 /// Why an integration step failed.
-pub type Result<T> = std::result::Result<T, String>;
+#[derive(Debug, thiserror::Error)]
+pub enum IntegrationError {
+    /// The system could not give its derivatives (an FMI call failed).
+    #[error(transparent)]
+    System(#[from] CallError),
+    /// An RK4 step from `t` left state `state` no longer finite.
+    #[error("RK4 step from t = {t} s: state {state} is no longer finite")]
+    Rk4NotFinite { t: f64, state: usize },
+    /// Dopri5 from `t` could not reach the end of the step.
+    #[error("Dopri5 from t = {t} s: {fault}")]
+    Dopri5 { t: f64, fault: Dopri5Fault },
+}
+
+/// What stopped Dopri5.
+#[derive(Debug, thiserror::Error)]
+pub enum Dopri5Fault {
+    /// The system's derivatives or event indicators (an FMI call failed).
+    #[error(transparent)]
+    System(CallError),
+    /// `ode_solvers` found the problem stiff.
+    #[error(
+        "{0} Dopri5 is explicit and the master has no implicit solver: a stiff model needs another master (fmpy's \
+         CVode, for one)"
+    )]
+    Stiff(Dop),
+    /// `ode_solvers` stopped otherwise (too many steps, step underflow).
+    #[error(transparent)]
+    Solver(Dop),
+    #[error("no output")]
+    NoOutput,
+    #[error("stopped at t = {reached} s, short of {t_end} s")]
+    Short { reached: f64, t_end: f64 },
+    #[error("state {state} is no longer finite")]
+    NotFinite { state: usize },
+}
+
+/// The result of an integration step.
+pub type Result<T> = std::result::Result<T, IntegrationError>;
 
 /// What an integrator needs from a Model Exchange instance.
 pub trait OdeSystem {
     /// Set the time and the states, then read the derivatives into `dx`.
-    fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<()>;
+    fn derivatives_at(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> CallResult;
     /// Set the time and the states, then read the event indicators into
     /// `z` (none, unless the system has them).
-    fn indicators_at(&mut self, _t: f64, _x: &[f64], _z: &mut [f64]) -> Result<()> {
+    fn indicators_at(&mut self, _t: f64, _x: &[f64], _z: &mut [f64]) -> CallResult {
         Ok(())
     }
 }
@@ -61,7 +100,7 @@ pub struct Bracket {
 /// are compared with the last, and the first change of domain stops it.
 struct Rhs<'a, S> {
     sys: RefCell<&'a mut S>,
-    error: &'a RefCell<Option<String>>,
+    error: &'a RefCell<Option<CallError>>,
     watch: &'a RefCell<Option<Watch>>,
 }
 
@@ -149,27 +188,24 @@ pub fn dopri5_step(
     let reached = stepper.x_out().last().copied();
     drop(stepper);
     let bracket = watch.into_inner().and_then(|w| w.bracket);
-    let at = |e: String| format!("Dopri5 from t = {t} s: {e}");
+    let at = |fault| IntegrationError::Dopri5 { t, fault };
     if let Some(e) = error.into_inner() {
-        return Err(at(e));
+        return Err(at(Dopri5Fault::System(e)));
     }
     result.map_err(|e| match e {
-        ode_solvers::dop_shared::IntegrationError::StiffnessDetected { .. } => at(format!(
-            "{e} Dopri5 is explicit and the master has no implicit solver: a stiff model needs another master \
-             (fmpy's CVode, for one)"
-        )),
-        e => at(e.to_string()),
+        Dop::StiffnessDetected { .. } => at(Dopri5Fault::Stiff(e)),
+        e => at(Dopri5Fault::Solver(e)),
     })?;
     if bracket.is_some() {
         return Ok(bracket);
     }
-    let end = end.ok_or_else(|| at("no output".into()))?;
+    let end = end.ok_or_else(|| at(Dopri5Fault::NoOutput))?;
     if reached.is_some_and(|r| (r - t_end).abs() > 1e-9 * t_end.abs().max(1.0)) {
-        return Err(at(format!("stopped at t = {} s, short of {t_end} s", reached.unwrap_or(t))));
+        return Err(at(Dopri5Fault::Short { reached: reached.unwrap_or(t), t_end }));
     }
     x.copy_from_slice(end.as_slice());
-    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        return Err(at(format!("state {i} is no longer finite")));
+    if let Some(state) = x.iter().position(|v| !v.is_finite()) {
+        return Err(at(Dopri5Fault::NotFinite { state }));
     }
     Ok(None)
 }
@@ -206,8 +242,8 @@ impl Rk4 {
         for i in 0..x.len() {
             x[i] += (k1[i] + k2[i] * 2.0 + k3[i] * 2.0 + k4[i]) * (h / 6.0);
         }
-        if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-            return Err(format!("RK4 step from t = {t} s: state {i} is no longer finite"));
+        if let Some(state) = x.iter().position(|v| !v.is_finite()) {
+            return Err(IntegrationError::Rk4NotFinite { t, state });
         }
         Ok(())
     }
@@ -220,7 +256,7 @@ mod tests {
     /// ẋ = -x: one RK4 step of h gives the 4th-order Taylor polynomial.
     struct Decay;
     impl OdeSystem for Decay {
-        fn derivatives_at(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) -> Result<()> {
+        fn derivatives_at(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) -> CallResult {
             dx[0] = -x[0];
             Ok(())
         }
@@ -248,9 +284,10 @@ mod tests {
 
     struct Fails;
     impl OdeSystem for Fails {
-        fn derivatives_at(&mut self, t: f64, _x: &[f64], dx: &mut [f64]) -> Result<()> {
+        fn derivatives_at(&mut self, t: f64, _x: &[f64], dx: &mut [f64]) -> CallResult {
             if t > 0.5 {
-                return Err(format!("singular at t = {t}"));
+                let reason = Some(format!("singular at t = {t}"));
+                return Err(CallError { call: "fmi2GetDerivatives", status: fmi_import::Status::Error, reason });
             }
             dx[0] = 1.0;
             Ok(())
@@ -260,8 +297,26 @@ mod tests {
     #[test]
     fn a_failing_right_hand_side_is_reported_by_both_solvers() {
         let e = dopri5_step(&mut Fails, 0.0, 1.0, &mut [0.0], Tolerance::default(), None).unwrap_err();
-        assert!(format!("{e:#}").contains("singular"), "{e:#}");
+        assert!(matches!(e, IntegrationError::Dopri5 { t: 0.0, fault: Dopri5Fault::System(_) }), "{e:?}");
+        assert!(e.to_string().starts_with("Dopri5 from t = 0 s: fmi2GetDerivatives returned Error: singular"), "{e}");
         let e = Rk4::new(1).step(&mut Fails, 0.0, 1.0, &mut [0.0]).unwrap_err();
+        assert!(matches!(e, IntegrationError::System(CallError { call: "fmi2GetDerivatives", .. })), "{e:?}");
         assert!(format!("{e:#}").contains("singular"), "{e:#}");
+    }
+
+    /// ẋ = x² from 1 leaves the finite numbers before t = 1.
+    struct Blows;
+    impl OdeSystem for Blows {
+        fn derivatives_at(&mut self, _t: f64, x: &[f64], dx: &mut [f64]) -> CallResult {
+            dx[0] = x[0] * x[0] * 1e300;
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn a_state_that_leaves_the_finite_numbers_is_refused() {
+        let e = Rk4::new(1).step(&mut Blows, 0.0, 1.0, &mut [1.0]).unwrap_err();
+        assert!(matches!(e, IntegrationError::Rk4NotFinite { state: 0, .. }), "{e:?}");
+        assert_eq!(e.to_string(), "RK4 step from t = 0 s: state 0 is no longer finite");
     }
 }
