@@ -19,6 +19,9 @@ pub enum Error {
     /// A system file, read with the engine's rules.
     #[error(transparent)]
     System(#[from] system_format::Error),
+    /// A `--platforms` entry that names no platform folder.
+    #[error("`{name}` is not a platform folder; known: {}, or all", crate::platforms::all().join(", "))]
+    UnknownPlatform { name: String },
     /// An instance whose FMU packaging does not build.
     #[error("{at}: `{file}` is not one of the FMUs packaging builds")]
     UnknownFmu { at: system_format::Location, file: String },

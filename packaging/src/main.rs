@@ -27,7 +27,7 @@ fn main() -> ExitCode {
                     options.platforms = p;
                     chose = true;
                 }
-                Some(Err(e)) => return usage(&e),
+                Some(Err(e)) => return usage(&e.to_string()),
                 None => return usage("--platforms needs a list"),
             },
             "--native" => options.build = Build::Native,

@@ -24,14 +24,13 @@ pub fn all() -> Vec<&'static str> {
 
 /// `--platforms a,b,...` (or `all`): known folders only; the host's two
 /// are always built, whether named or not.
-pub fn parse(list: &str) -> Result<Vec<&'static str>, String> {
+pub fn parse(list: &str) -> Result<Vec<&'static str>, Error> {
     let mut chosen: Vec<&'static str> = build::host().folders.to_vec();
     for name in list.split(',').map(str::trim).filter(|s| !s.is_empty()) {
         if name == "all" {
             return Ok(all());
         }
-        let p = binaries::platform(name)
-            .ok_or_else(|| format!("`{name}` is not a platform folder; known: {}, or all", all().join(", ")))?;
+        let p = binaries::platform(name).ok_or_else(|| Error::UnknownPlatform { name: name.to_string() })?;
         if !chosen.contains(&p.folder) {
             chosen.push(p.folder);
         }
@@ -166,4 +165,18 @@ fn find_lipo() -> Result<PathBuf, Error> {
         reason: "no lipo or llvm-lipo on PATH (Debian: package llvm)".into(),
     }
     .into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn platforms_are_known_folders_or_all() {
+        assert_eq!(parse("all").unwrap(), all());
+        let e = parse("linux64,nowhere").unwrap_err();
+        assert!(matches!(&e, Error::UnknownPlatform { name } if name == "nowhere"), "{e:?}");
+        assert!(e.to_string().starts_with("`nowhere` is not a platform folder; known: "), "{e}");
+        assert!(e.to_string().ends_with(", or all"), "{e}");
+    }
 }
