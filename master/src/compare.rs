@@ -84,7 +84,7 @@ pub fn main(args: Args) -> Result<()> {
     }
     let stem = args.system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("results/compare").join(stem));
-    let sets = crate::parse_sets(&args.sets).map_err(|e| anyhow!(e))?;
+    let sets = crate::parse_sets(&args.sets)?;
     crate::staging::Staged::check_folder(&out)?;
     // every law's system loaded and initialized before anything is written
     let mut systems = Vec::new();

@@ -88,11 +88,11 @@ pub fn figures_into(out: &Path, draw: impl FnOnce(&Path) -> Result<Vec<PathBuf>>
 }
 
 /// `INSTANCE.VAR=VALUE` pairs of `--set`.
-pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>, String> {
+pub fn parse_sets(sets: &[String]) -> Result<Vec<(String, String)>> {
     sets.iter()
         .map(|s| match s.split_once('=') {
             Some((k, v)) if !k.trim().is_empty() => Ok((k.trim().to_string(), v.to_string())),
-            _ => Err(format!("--set {s}: expected INSTANCE.VAR=VALUE")),
+            _ => Err(anyhow::anyhow!("--set {s}: expected INSTANCE.VAR=VALUE")),
         })
         .collect()
 }

@@ -81,14 +81,14 @@ enum Goes {
 }
 
 /// `event.N.time`: the N-th `[[event]]` (from 1), if `t` is of that form.
-fn event_time_target(t: &str) -> Option<Result<usize, String>> {
+fn event_time_target(t: &str) -> Option<Result<usize>> {
     let n = t.strip_prefix("event.")?.strip_suffix(".time")?;
     Some(
         n.parse::<usize>()
             .ok()
             .filter(|n| *n >= 1)
             .map(|n| n - 1)
-            .ok_or_else(|| format!("`{t}`: N of `event.N.time` counts from 1")),
+            .ok_or_else(|| anyhow!("`{t}`: N of `event.N.time` counts from 1")),
     )
 }
 
