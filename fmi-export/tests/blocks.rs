@@ -4,7 +4,7 @@
 //! block that disagrees with the table is caught by `check_real_blocks`.
 
 use fmi_export::instance::{Instance, LogSink, Status};
-use fmi_export::{check_real_blocks, Events, FmuModel, RealBlock};
+use fmi_export::{check_real_blocks, BlockAt, Error, Events, FmuModel, RealBlock};
 use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +39,7 @@ const TABLE: &[V] = &[
 ];
 
 impl Interface for Vectors {
+    type Error = String; // a test model: its messages are all it needs
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [V] = TABLE;
 }
@@ -54,7 +55,6 @@ fn outputs(u: &[f64; 4], y: &mut [f64; 3]) {
 }
 
 impl FmuModel for Vectors {
-    type Error = String; // a test model: its messages are all it needs
     const REAL_BLOCKS: &'static [RealBlock<Self>] = &[
         RealBlock { first_vr: 1, len: 4, get: |m| &m.u, get_mut: |m| &mut m.u },
         RealBlock { first_vr: 10, len: 3, get: |m| &m.y, get_mut: |m| &mut m.y },
@@ -76,6 +76,7 @@ impl FmuModel for Vectors {
 struct Shifted(Vectors);
 
 impl Interface for Shifted {
+    type Error = String; // a test model: its messages are all it needs
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [Variable<Shifted>] = &[
         Variable::real_input("u1", 1, None, "", |m| m.0.u[0], |m, v| m.0.u[0] = v),
@@ -84,7 +85,6 @@ impl Interface for Shifted {
 }
 
 impl FmuModel for Shifted {
-    type Error = String; // a test model: its messages are all it needs
     const REAL_BLOCKS: &'static [RealBlock<Self>] =
         &[RealBlock { first_vr: 1, len: 2, get: |m| &m.0.u[1..3], get_mut: |m| &mut m.0.u[1..3] }];
     fn exit_initialization(&mut self, _t: f64) -> Result<(), String> {
@@ -116,7 +116,9 @@ fn the_blocks_agree_with_the_table() {
 #[test]
 fn a_block_off_by_one_reference_is_caught() {
     let e = check_real_blocks::<Shifted>().unwrap_err();
-    assert!(e.contains("block 0") && e.contains("`u1` reads 0 where the block holds 1.25"), "{e}");
+    assert!(matches!(e, Error::BlockReads { at: BlockAt { block: 0, .. }, variable: "u1", .. }), "{e:?}");
+    let e = e.to_string();
+    assert!(e.starts_with("block 0") && e.contains("`u1` reads 0 where the block holds 1.25"), "{e}");
 }
 
 #[test]

@@ -17,6 +17,7 @@
 //!
 //! This crate knows nothing of C, pointers or AUVs.
 
+mod error;
 pub mod fmi2;
 pub mod fmi3;
 mod guid;
@@ -29,9 +30,10 @@ pub mod units;
 mod variable;
 mod xml;
 
+pub use error::Error;
 pub use guid::{guid, interface_text};
 pub use state::{state_of_row, ContinuousState};
-pub use table::{check_table, TableError};
+pub use table::{check_table, StateFault, TableError, VariableFault};
 pub use variable::{Access, Causality, Deps, Initial, Variability, Variable, VariableType};
 pub use xml::xml_document;
 
@@ -94,6 +96,10 @@ pub const LOG_CATEGORIES: &[(&str, &str)] = &[
 /// Implemented by every model that is exported as an FMU: its identity and
 /// its variable table. `Default` gives the start values.
 pub trait Interface: Default + Sized + 'static {
+    /// Why the model refuses a value or a call: its own typed error, whose
+    /// `Display` is the reason the FMI layer logs. A String variable's
+    /// setter returns it; the FMI layer's calls too (`FmuModel`).
+    type Error: std::fmt::Display;
     const INFO: ModelInfo;
     const VARIABLES: &'static [Variable<Self>];
     /// Continuous-time states, for Model Exchange; none by default (the
