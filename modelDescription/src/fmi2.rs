@@ -2,9 +2,9 @@
 //! a model with continuous states), written with serde and
 //! quick-xml from the variable table.
 
-use crate::shared::{default_experiment, log_categories, real_text, unit_definitions};
-use crate::shared::{DefaultExperiment, LogCategories, UnitDefinitions};
-use crate::{check_table, guid, Access, Capabilities, Deps, Interface, Variable};
+use crate::shared::{self, default_experiment, deps_text, log_categories, real_text, unit_definitions};
+use crate::shared::{DefaultExperiment, Entry, LogCategories, UnitDefinitions};
+use crate::{check_table, guid, Access, Capabilities, Interface, Variable};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -165,24 +165,6 @@ fn typed<M: Interface>(row: usize, v: &Variable<M>, start: &M) -> Typed {
     }
 }
 
-/// 1-based index of a variable in `ModelVariables`, as `ModelStructure` wants.
-fn index_of<M: Interface>(name: &str) -> usize {
-    M::VARIABLES.iter().position(|v| v.name == name).expect("checked by check_table") + 1
-}
-
-/// `dependencies` of an unknown; `own_state` adds the unknown itself when
-/// it is a continuous state (a known of `Outputs` and `Derivatives`).
-fn deps_text<M: Interface>(deps: Deps, own_state: Option<usize>) -> Option<String> {
-    match deps {
-        Deps::All => None,
-        Deps::On(list) => {
-            let mut idx: Vec<usize> = list.iter().map(|n| index_of::<M>(n)).chain(own_state).collect();
-            idx.sort_unstable();
-            Some(idx.iter().map(usize::to_string).collect::<Vec<_>>().join(" "))
-        }
-    }
-}
-
 /// The complete `modelDescription.xml` text.
 pub fn model_description_xml<M: Interface>(caps: Capabilities, generation_tool: &str) -> Result<String, crate::Error> {
     check_table::<M>()?;
@@ -251,30 +233,25 @@ fn model_variables<M: Interface>() -> Vec<ScalarVariable> {
 }
 
 /// Outputs, derivatives and initial unknowns with their dependencies (1-based
-/// indices into the model variables).
+/// indices into the model variables: the table's, then the derivatives).
 fn model_structure<M: Interface>() -> ModelStructure {
-    let vars = M::VARIABLES;
-    let derivative_index = |i: usize| vars.len() + i + 1;
-    let own_state = |row: usize| crate::state_of_row::<M>(row).map(|_| row + 1);
-    let outputs: Vec<Unknown> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == crate::Causality::Output)
-        .map(|(i, v)| Unknown { index: i + 1, dependencies: deps_text::<M>(v.output_deps, own_state(i)) })
-        .collect();
-    let derivatives: Vec<Unknown> =
-        (0..M::STATES.len()).map(|i| Unknown { index: derivative_index(i), dependencies: None }).collect();
-    let initial_unknowns: Vec<Unknown> = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.is_initial_unknown())
-        .map(|(i, v)| Unknown { index: i + 1, dependencies: deps_text::<M>(v.initial_deps, None) })
-        .chain((0..M::STATES.len()).map(|i| Unknown { index: derivative_index(i), dependencies: None }))
-        .collect();
+    let n = M::VARIABLES.len();
+    let index = |e: Entry| match e {
+        Entry::Row(row) => row + 1,
+        Entry::Derivative(i) => n + i + 1,
+    };
+    let unknowns = |list: Vec<shared::Unknown>| {
+        let unknowns: Vec<Unknown> = list
+            .iter()
+            .map(|u| Unknown { index: index(u.of), dependencies: deps_text(&u.deps, |e| index(e) as u64) })
+            .collect();
+        (!unknowns.is_empty()).then_some(Unknowns { unknowns })
+    };
+    let s = shared::structure::<M>();
     ModelStructure {
-        outputs: (!outputs.is_empty()).then_some(Unknowns { unknowns: outputs }),
-        derivatives: (!derivatives.is_empty()).then_some(Unknowns { unknowns: derivatives }),
-        initial_unknowns: (!initial_unknowns.is_empty()).then_some(Unknowns { unknowns: initial_unknowns }),
+        outputs: unknowns(s.outputs),
+        derivatives: unknowns(s.derivatives),
+        initial_unknowns: unknowns(s.initial_unknowns),
     }
 }
 

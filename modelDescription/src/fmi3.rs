@@ -13,11 +13,11 @@
 //! `fmi-schema` 0.8 reader of rust-fmi refuses `unit` and `nominal` written
 //! on a `Float64` variable itself, and a type per quantity reads well.
 
-use crate::shared::{default_experiment, log_categories, real_text, unit_definitions};
-use crate::shared::{DefaultExperiment, LogCategories, UnitDefinitions};
+use crate::shared::{self, default_experiment, deps_text, log_categories, real_text, unit_definitions};
+use crate::shared::{DefaultExperiment, Entry, LogCategories, UnitDefinitions};
 use crate::Capabilities;
 use crate::TIME_VALUE_REFERENCE;
-use crate::{check_table, guid, state_of_row, Access, Causality, Deps, Interface, Variable};
+use crate::{check_table, guid, state_of_row, Access, Interface, Variable};
 use serde::Serialize;
 
 #[derive(Serialize)]
@@ -193,23 +193,6 @@ struct Unknown {
     dependencies: Option<String>,
 }
 
-fn vr_of<M: Interface>(name: &str) -> u32 {
-    M::VARIABLES.iter().find(|v| v.name == name).expect("checked by check_table").value_reference
-}
-
-/// `dependencies` as value references; `own_state` adds the unknown itself
-/// when it is a continuous state (a known of outputs and derivatives).
-fn deps_text<M: Interface>(deps: Deps, own_state: Option<u32>) -> Option<String> {
-    match deps {
-        Deps::All => None,
-        Deps::On(list) => {
-            let mut vrs: Vec<u32> = list.iter().map(|n| vr_of::<M>(n)).chain(own_state).collect();
-            vrs.sort_unstable();
-            Some(vrs.iter().map(u32::to_string).collect::<Vec<_>>().join(" "))
-        }
-    }
-}
-
 fn scalar<M: Interface>(row: usize, v: &Variable<M>, start: &M, types: &mut Types) -> Var {
     let with_start = v.has_start();
     let nominal = state_of_row::<M>(row).map(|i| M::STATES[i].nominal);
@@ -322,26 +305,21 @@ fn model_variables<M: Interface>(types: &mut Types) -> Vec<Var> {
 /// Outputs, derivatives and initial unknowns with their dependencies (by
 /// value reference).
 fn model_structure<M: Interface>() -> ModelStructure {
-    let vars = M::VARIABLES;
-    let own_state = |row: usize| state_of_row::<M>(row).map(|_| vars[row].value_reference);
-    let outputs = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(row, v)| Unknown {
-            value_reference: v.value_reference,
-            dependencies: deps_text::<M>(v.output_deps, own_state(row)),
-        })
-        .collect();
-    let derivative_unknowns =
-        || M::STATES.iter().map(|s| Unknown { value_reference: s.derivative_vr, dependencies: None });
-    let initial_unknowns = vars
-        .iter()
-        .filter(|v| v.is_initial_unknown())
-        .map(|v| Unknown { value_reference: v.value_reference, dependencies: deps_text::<M>(v.initial_deps, None) })
-        .chain(derivative_unknowns())
-        .collect();
-    ModelStructure { outputs, derivatives: derivative_unknowns().collect(), initial_unknowns }
+    let vr = |e: Entry| match e {
+        Entry::Row(row) => M::VARIABLES[row].value_reference,
+        Entry::Derivative(i) => M::STATES[i].derivative_vr,
+    };
+    let unknowns = |list: Vec<shared::Unknown>| {
+        list.iter()
+            .map(|u| Unknown { value_reference: vr(u.of), dependencies: deps_text(&u.deps, |e| u64::from(vr(e))) })
+            .collect()
+    };
+    let s = shared::structure::<M>();
+    ModelStructure {
+        outputs: unknowns(s.outputs),
+        derivatives: unknowns(s.derivatives),
+        initial_unknowns: unknowns(s.initial_unknowns),
+    }
 }
 
 /// The attributes both interfaces share.

@@ -12,7 +12,7 @@ pub enum Causality {
     Local,
 }
 
-/// FMI 2.0 `variability`.
+/// `variability`, the same words in FMI 2.0 and 3.0 (the reader's too).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Variability {
     Constant,
@@ -43,6 +43,17 @@ impl Causality {
 }
 
 impl Variability {
+    pub fn parse(s: &str) -> Option<Variability> {
+        Some(match s {
+            "constant" => Variability::Constant,
+            "fixed" => Variability::Fixed,
+            "tunable" => Variability::Tunable,
+            "discrete" => Variability::Discrete,
+            "continuous" => Variability::Continuous,
+            _ => return None,
+        })
+    }
+
     pub fn as_str(self) -> &'static str {
         match self {
             Variability::Constant => "constant",
@@ -140,6 +151,61 @@ pub struct Variable<M: Interface> {
     pub range: Option<(f64, f64)>,
 }
 
+/// The constructors of the settable Real rows (a parameter, an input),
+/// one line each, with the causality, variability and `initial` of their
+/// role.
+macro_rules! settable_real {
+    ($($(#[$doc:meta])* $fn:ident: $causality:expr, $variability:expr, $initial:expr;)*) => {$(
+        $(#[$doc])*
+        pub const fn $fn(
+            name: &'static str,
+            vr: u32,
+            unit: Option<&'static str>,
+            description: &'static str,
+            get: fn(&M) -> f64,
+            set: fn(&mut M, f64),
+        ) -> Self {
+            let access = Access::Real { unit, get, set: Some(set) };
+            Self::row(name, vr, description, $causality, $variability, $initial, access)
+        }
+    )*};
+}
+
+/// The constructors of the Integer and Boolean rows, one line each: an
+/// output the model computes (no setter), an input or a parameter (with
+/// one), with the causality, variability and `initial` of their role.
+macro_rules! discrete {
+    ($($(#[$doc:meta])* $fn:ident: $variant:ident $t:ty, $role:ident;)*) => {$(
+        discrete!(@ $(#[$doc])* $fn, $variant, $t, $role);
+    )*};
+    (@ $(#[$doc:meta])* $fn:ident, $variant:ident, $t:ty, output) => {
+        $(#[$doc])*
+        pub const fn $fn(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> $t) -> Self {
+            let access = Access::$variant { get, set: None };
+            Self::row(name, vr, description, Causality::Output, Variability::Discrete, Some(Initial::Calculated), access)
+        }
+    };
+    (@ $(#[$doc:meta])* $fn:ident, $variant:ident, $t:ty, input) => {
+        discrete!(@@ $(#[$doc])* $fn, $variant, $t, Causality::Input, Variability::Discrete, None);
+    };
+    (@ $(#[$doc:meta])* $fn:ident, $variant:ident, $t:ty, parameter) => {
+        discrete!(@@ $(#[$doc])* $fn, $variant, $t, Causality::Parameter, Variability::Fixed, Some(Initial::Exact));
+    };
+    (@@ $(#[$doc:meta])* $fn:ident, $variant:ident, $t:ty, $causality:expr, $variability:expr, $initial:expr) => {
+        $(#[$doc])*
+        pub const fn $fn(
+            name: &'static str,
+            vr: u32,
+            description: &'static str,
+            get: fn(&M) -> $t,
+            set: fn(&mut M, $t),
+        ) -> Self {
+            let access = Access::$variant { get, set: Some(set) };
+            Self::row(name, vr, description, $causality, $variability, $initial, access)
+        }
+    };
+}
+
 impl<M: Interface> Variable<M> {
     pub fn var_type(&self) -> VariableType {
         match self.access {
@@ -219,30 +285,11 @@ impl<M: Interface> Variable<M> {
         }
     }
 
-    /// A fixed Real parameter (`initial="exact"`).
-    pub const fn real_parameter(
-        name: &'static str,
-        vr: u32,
-        unit: Option<&'static str>,
-        description: &'static str,
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
-    ) -> Self {
-        let access = Access::Real { unit, get, set: Some(set) };
-        Self::row(name, vr, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)
-    }
-
-    /// A continuous Real input (no `initial`, start from `Default`).
-    pub const fn real_input(
-        name: &'static str,
-        vr: u32,
-        unit: Option<&'static str>,
-        description: &'static str,
-        get: fn(&M) -> f64,
-        set: fn(&mut M, f64),
-    ) -> Self {
-        let access = Access::Real { unit, get, set: Some(set) };
-        Self::row(name, vr, description, Causality::Input, Variability::Continuous, None, access)
+    settable_real! {
+        /// A fixed Real parameter (`initial="exact"`).
+        real_parameter: Causality::Parameter, Variability::Fixed, Some(Initial::Exact);
+        /// A continuous Real input (no `initial`, start from `Default`).
+        real_input: Causality::Input, Variability::Continuous, None;
     }
 
     /// A continuous Real output computed by the model (`initial="calculated"`).
@@ -257,64 +304,19 @@ impl<M: Interface> Variable<M> {
         Self::row(name, vr, description, Causality::Output, Variability::Continuous, Some(Initial::Calculated), access)
     }
 
-    /// A discrete Integer output (`initial="calculated"`).
-    pub const fn integer_output(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> i32) -> Self {
-        let access = Access::Integer { get, set: None };
-        Self::row(name, vr, description, Causality::Output, Variability::Discrete, Some(Initial::Calculated), access)
-    }
-
-    /// A discrete Boolean output (`initial="calculated"`).
-    pub const fn boolean_output(name: &'static str, vr: u32, description: &'static str, get: fn(&M) -> bool) -> Self {
-        let access = Access::Boolean { get, set: None };
-        Self::row(name, vr, description, Causality::Output, Variability::Discrete, Some(Initial::Calculated), access)
-    }
-
-    /// A discrete Integer input (no `initial`, start from `Default`).
-    pub const fn integer_input(
-        name: &'static str,
-        vr: u32,
-        description: &'static str,
-        get: fn(&M) -> i32,
-        set: fn(&mut M, i32),
-    ) -> Self {
-        let access = Access::Integer { get, set: Some(set) };
-        Self::row(name, vr, description, Causality::Input, Variability::Discrete, None, access)
-    }
-
-    /// A discrete Boolean input (no `initial`, start from `Default`).
-    pub const fn boolean_input(
-        name: &'static str,
-        vr: u32,
-        description: &'static str,
-        get: fn(&M) -> bool,
-        set: fn(&mut M, bool),
-    ) -> Self {
-        let access = Access::Boolean { get, set: Some(set) };
-        Self::row(name, vr, description, Causality::Input, Variability::Discrete, None, access)
-    }
-
-    /// A fixed Integer parameter.
-    pub const fn integer_parameter(
-        name: &'static str,
-        vr: u32,
-        description: &'static str,
-        get: fn(&M) -> i32,
-        set: fn(&mut M, i32),
-    ) -> Self {
-        let access = Access::Integer { get, set: Some(set) };
-        Self::row(name, vr, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)
-    }
-
-    /// A fixed Boolean parameter.
-    pub const fn boolean_parameter(
-        name: &'static str,
-        vr: u32,
-        description: &'static str,
-        get: fn(&M) -> bool,
-        set: fn(&mut M, bool),
-    ) -> Self {
-        let access = Access::Boolean { get, set: Some(set) };
-        Self::row(name, vr, description, Causality::Parameter, Variability::Fixed, Some(Initial::Exact), access)
+    discrete! {
+        /// A discrete Integer output (`initial="calculated"`).
+        integer_output: Integer i32, output;
+        /// A discrete Boolean output (`initial="calculated"`).
+        boolean_output: Boolean bool, output;
+        /// A discrete Integer input (no `initial`, start from `Default`).
+        integer_input: Integer i32, input;
+        /// A discrete Boolean input (no `initial`, start from `Default`).
+        boolean_input: Boolean bool, input;
+        /// A fixed Integer parameter.
+        integer_parameter: Integer i32, parameter;
+        /// A fixed Boolean parameter.
+        boolean_parameter: Boolean bool, parameter;
     }
 
     /// A fixed String parameter whose setter may refuse a value.

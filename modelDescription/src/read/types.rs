@@ -149,38 +149,9 @@ impl Causality {
     }
 }
 
-/// Variability, the same words in FMI 2.0 and 3.0.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Variability {
-    Constant,
-    Fixed,
-    Tunable,
-    Discrete,
-    Continuous,
-}
-
-impl Variability {
-    pub fn parse(s: &str) -> Option<Variability> {
-        Some(match s {
-            "constant" => Variability::Constant,
-            "fixed" => Variability::Fixed,
-            "tunable" => Variability::Tunable,
-            "discrete" => Variability::Discrete,
-            "continuous" => Variability::Continuous,
-            _ => return None,
-        })
-    }
-
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Variability::Constant => "constant",
-            Variability::Fixed => "fixed",
-            Variability::Tunable => "tunable",
-            Variability::Discrete => "discrete",
-            Variability::Continuous => "continuous",
-        }
-    }
-}
+/// Variability, the same words in FMI 2.0 and 3.0 and on both sides: the
+/// writer's own.
+pub use crate::variable::Variability;
 
 /// One dimension of an array variable.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
