@@ -139,3 +139,69 @@ fn estimation_parameters_are_checked_and_named() {
     c.set_law("concurrent").unwrap();
     assert_eq!(c.estimation.law, Law::Concurrent);
 }
+
+/// The parameter a refusal names.
+fn refused(c: &AutopilotConfig) -> String {
+    match c.validate() {
+        Err(ConfigError::Parameter { name, .. }) => name,
+        Err(ConfigError::Bounds { name, .. }) => format!("{name} bounds"),
+        other => panic!("not refused by a parameter: {other:?}"),
+    }
+}
+
+#[test]
+fn the_extended_estimates_start_at_half_the_plants_values() {
+    // docs/model.md, "The autopilot's parameters": half of 0.09, 0.19, 0.7, −1
+    let c = AutopilotConfig::default();
+    assert_eq!([c.surge.d_lin_hat0, c.heave.d_lin_hat0, c.yaw.d_lin_hat0], [0.045, 0.095, 0.35]);
+    assert_eq!(c.heave.w_minus_b_hat0, -0.5, "the vehicle is buoyant: W − B < 0");
+    assert_eq!(0.5 * fmu_plant::PlantParams::default().w_minus_b, c.heave.w_minus_b_hat0);
+}
+
+#[test]
+fn a_refused_initial_estimate_is_named_by_its_dof() {
+    for (dof, name) in [(0, "m_x_hat0"), (1, "m_z_hat0"), (2, "m_N_hat0")] {
+        let mut c = AutopilotConfig::default();
+        [&mut c.surge, &mut c.heave, &mut c.yaw][dof].m_hat0 = f64::NAN;
+        assert_eq!(refused(&c), name);
+    }
+}
+
+#[test]
+fn the_acceptance_spheres_of_the_shortest_leg_may_not_overlap() {
+    let mut c = AutopilotConfig::default();
+    c.set_waypoints("0,0,5; 0,0,10; 10,0,10; 10,5,10").unwrap(); // legs 5, 10, 5 m
+    c.guidance.acceptance_radius = 2.4;
+    assert!(c.validate().is_ok());
+    c.guidance.acceptance_radius = 2.6; // 2·2.6 > 5 (while 2 + 2.6 < 5)
+    let e = c.validate().unwrap_err().to_string();
+    assert!(e.contains("leg 1, from way-point 1 to 2, is 5 m"), "the first of the two shortest legs: {e}");
+    c.guidance.acceptance_radius = 2.5;
+    assert_eq!(refused(&c), "acceptance_radius", "touching spheres overlap");
+}
+
+#[test]
+fn projection_bounds_are_finite_and_ordered_and_hold_the_estimated_entries_only() {
+    let base = || {
+        let mut c = AutopilotConfig::default();
+        c.estimation.projection = true;
+        c
+    };
+    assert!(base().validate().is_ok());
+    for (lo, hi) in [(f64::NAN, 10.0), (1.0, f64::INFINITY), (2.0, 2.0)] {
+        let mut c = base();
+        (c.surge.lower[1], c.surge.upper[1]) = (lo, hi);
+        assert_eq!(refused(&c), "d_x_hat bounds", "[{lo}, {hi}]");
+    }
+    // the paper's regressor estimates m and d only: d_lin_x_hat0 outside its bounds is not used
+    let mut c = base();
+    c.surge.d_lin_hat0 = 1e3;
+    assert!(c.validate().is_ok());
+    c.estimation.extended_regressor = true;
+    assert_eq!(refused(&c), "d_lin_x_hat0");
+    // with the extended regressor heave estimates W − B too (surge and yaw do not)
+    let mut c = base();
+    c.estimation.extended_regressor = true;
+    c.heave.w_minus_b_hat0 = -1e3;
+    assert_eq!(refused(&c), "W_minus_B_hat0");
+}

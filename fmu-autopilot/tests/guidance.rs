@@ -141,3 +141,70 @@ fn actuator_limits_saturate_the_commands_when_switched_on() {
     c.yaw.tau_max = 0.0;
     assert!(c.validate().unwrap_err().to_string().contains("tau_max_N"));
 }
+
+/// The turn's rate and its derivative are the turn profile's, signed by
+/// the turn's side; at the turn's end the translation starts (its
+/// acceleration, right-continuous).
+#[test]
+fn the_turn_reference_carries_the_profiles_rate_and_acceleration() {
+    for (to, sign) in [("0,10,5", 1.0), ("0,-10,5", -1.0)] {
+        let g = guidance(&format!("0,0,5; {to}"), 0.0);
+        let seg = &g.segment;
+        assert_eq!(seg.turn_sign, sign);
+        let pos = Vector3::new(0.0, 0.0, 5.0);
+        for tau in [0.3 * seg.turn.t_final, 0.5 * seg.turn.t_final, 0.9 * seg.turn.t_final] {
+            let (r, k) = (g.reference(tau, &pos), seg.turn.at(tau));
+            assert_eq!((r.r, r.dr), (sign * k.ds, sign * k.dds), "at {tau} s of the turn to {to}");
+        }
+        let r = g.reference(seg.turn.t_final, &pos);
+        assert_eq!((r.r, r.dr), (0.0, 0.0));
+        assert_eq!(r.acc, Vector3::new(0.0, sign * seg.translate.accel, 0.0), "the translation accelerates");
+    }
+}
+
+#[test]
+fn a_vertical_leg_has_a_finite_reference() {
+    let g = guidance("0,0,5; 0,0,10", 0.0);
+    let r = g.reference(g.segment.turn.t_final + 3.0, &Vector3::new(0.0, 0.0, 6.0));
+    assert!(r.pos.iter().chain(r.vel.iter()).chain(r.acc.iter()).all(|x| x.is_finite()), "{r:?}");
+    assert!(r.vel.z > 0.0, "down");
+}
+
+#[test]
+fn a_segment_of_length_zero_holds_its_point() {
+    let c = AutopilotConfig::default();
+    let p = Vector3::new(1.0, 2.0, 5.0);
+    let g = Guidance::new(c.guidance, vec![p, p], 0.0, 0.0);
+    let r = g.reference(g.segment.duration() + 1.0, &p);
+    assert_eq!((r.pos, r.vel, r.acc), (p, Vector3::zeros(), Vector3::zeros()));
+}
+
+#[test]
+fn the_acceptance_sphere_includes_its_surface() {
+    let mut g = guidance("0,0,5; 0,0,10; 10,0,10", 0.0);
+    let radius = g.params.acceptance_radius;
+    assert_eq!(radius, 1.0);
+    let t = g.segment.t_start + g.segment.duration();
+    assert!(g.update(t, &Vector3::new(0.0, 0.0, 10.0 + 1.5 * radius)).is_none(), "outside");
+    assert!(g.update(t, &Vector3::new(0.0, 0.0, 10.0 + radius)).is_some(), "on the sphere: reached");
+}
+
+/// Until the autopilot's first step, every command restarts the guidance
+/// from its time and the measured heading (the master may call it more
+/// than once while initializing).
+#[test]
+fn the_guidance_starts_from_the_heading_of_the_last_command_before_the_first_step() {
+    let mut ap = Autopilot::new(AutopilotConfig::default());
+    let mut events = Vec::new();
+    let at = |psi: f64| Measurement { eta: Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, psi), nu: Vector6::zeros() };
+    ap.command(0.0, &at(0.0), &mut events);
+    let c = ap.command(0.0, &at(1.0), &mut events);
+    assert_eq!(c.reference.psi, 1.0, "the turn starts at the heading measured last");
+    ap.step(&c, 0.01);
+    let c = ap.command(0.01, &at(2.0), &mut events);
+    assert!(
+        (c.reference.psi - 1.0).abs() < 1e-3,
+        "after the first step the guidance keeps its start: {}",
+        c.reference.psi
+    );
+}

@@ -67,3 +67,33 @@ fn equals_the_form_of_paper_eq_7() {
         }
     }
 }
+
+/// At each boundary the profile gives what holds over the time that
+/// follows (right-continuous), before the start it holds 0, and a profile
+/// of length 0 stays at rest.
+#[test]
+fn the_profile_is_right_continuous_at_its_boundaries() {
+    let p = Lspb::new(50.0, 1.0, 0.1); // trapezoid: t_m = 10 s, t_f = 60 s
+    let (tm, tf, a) = (p.t_blend, p.t_final, p.accel);
+    assert_eq!((tm, tf), (10.0, 60.0));
+    let before = p.at(-1.0);
+    assert_eq!((before.s, before.ds, before.dds), (0.0, 0.0, 0.0));
+    let start = p.at(0.0);
+    assert_eq!(start.dds, a, "accelerating from t = 0");
+    let cruise = p.at(tm);
+    assert_eq!((cruise.ds, cruise.dds), (1.0, 0.0), "cruising from t_m");
+    assert!((cruise.s - 5.0).abs() < 1e-12);
+    let braking = p.at(tf - tm);
+    assert_eq!((braking.ds, braking.dds), (1.0, -a), "braking from t_f − t_m");
+    assert!((braking.s - 45.0).abs() < 1e-12);
+    let end = p.at(tf);
+    assert_eq!((end.s, end.ds, end.dds), (50.0, 0.0, 0.0), "at rest from t_f");
+    let t = Lspb::new(0.5, 1.0, 0.1); // triangle: t_m = √5 s
+    assert!(t.is_triangle());
+    assert_eq!(t.at(t.t_blend).dds, -t.accel, "the peak starts the braking");
+    let zero = Lspb::new(0.0, 1.0, 0.1);
+    for time in [-1.0, 0.0, 1.0] {
+        let z = zero.at(time);
+        assert_eq!((z.s, z.ds, z.dds), (0.0, 0.0, 0.0), "t = {time}");
+    }
+}
