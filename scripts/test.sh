@@ -22,7 +22,7 @@ phase "packing dist/ for every platform: 5 targets, 18 libraries, 3 masters (usu
 cargo run --release --locked -q -p packaging >/dev/null
 phase "cargo test --workspace (usually 6 min the first time, building the tests; 3 min later)"
 cargo test --workspace --locked
-phase "mutation testing of the model crates on the last commit's changes (scripts/mutants.sh; seconds when it touches none, about 10 s a mutant)"
+phase "mutation testing of the model crates on the last commit's changes (scripts/mutants.sh; seconds when it touches none, about 5 s a mutant)"
 bash scripts/mutants.sh
 phase "every importer on dist/cross-check: fmpy, gannet-master, fmi-sim, libcosim, ecos (usually 6 s)"
 # tests/test_cross_check.py checks the tree
