@@ -2,7 +2,7 @@
 //! makes. The module's safety argument is in [`super`].
 
 use super::log::{gannet_fmi2_logger, LogSink};
-use super::{c_string, check, copied, CallError, CallResult, EventInfo, Kind, LoadError, Status, Stepped};
+use super::{c_string, check, copied, CallError, CallResult, EventInfo, Health, Kind, LoadError, Status, Stepped};
 use fmi_sys::fmi2 as b;
 use std::ffi::CString;
 use std::sync::Arc;
@@ -53,6 +53,8 @@ pub struct Instance {
     lib: Arc<Library>,
     c: b::fmi2Component,
     sink: Box<LogSink>,
+    /// What the instance may still be called for (no call after Fatal).
+    health: Health,
     _callbacks: Box<b::fmi2CallbackFunctions>,
     _strings: [CString; 3],
     /// fmi2Boolean scratch for Boolean get/set.
@@ -60,14 +62,20 @@ pub struct Instance {
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status.
+/// its status; a call the instance's [`Health`] does not allow is refused
+/// without reaching the FMU.
 macro_rules! call {
     ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {{
         // SAFETY: the module's argument: a function found at load, the
         // instance pointer this library returned, arguments as the
         // signature asks (each array's pointer and length from one slice).
-        let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
-        check(stringify!($f), status as u32, &$self.sink)
+        match $self.health.refuse(stringify!($f)) {
+            Some(refused) => Err(refused),
+            None => {
+                let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
+                check(stringify!($f), status as u32, &$self.sink, &mut $self.health)
+            }
+        }
     }};
 }
 
@@ -111,7 +119,15 @@ impl Instance {
         if c.is_null() {
             return Err(LoadError::Instantiate { call: "fmi2Instantiate", reason: sink.take_errors() });
         }
-        Ok(Instance { lib, c, sink, _callbacks: callbacks, _strings: strings, booleans: Vec::new() })
+        Ok(Instance {
+            lib,
+            c,
+            sink,
+            health: Health::Healthy,
+            _callbacks: callbacks,
+            _strings: strings,
+            booleans: Vec::new(),
+        })
     }
 
     /// The messages this instance logged.
@@ -142,8 +158,17 @@ impl Instance {
         call!(self, fmi2Terminate())
     }
 
+    /// `Reset`, allowed after Error too; a successful one makes the
+    /// instance healthy again.
     pub fn reset(&mut self) -> CallResult {
-        call!(self, fmi2Reset())
+        call!(self, fmi2Reset())?;
+        self.health = Health::Healthy;
+        Ok(())
+    }
+
+    /// What the instance may still be called for.
+    pub fn health(&self) -> Health {
+        self.health
     }
 
     #[inline]
@@ -290,8 +315,11 @@ impl Instance {
 
 impl Drop for Instance {
     fn drop(&mut self) {
-        // SAFETY: the module's argument; the instance is not used again.
-        unsafe { self.lib.binding.fmi2FreeInstance(self.c) };
+        // no call at all after Fatal, not even this one
+        if self.health.may_free() {
+            // SAFETY: the module's argument; the instance is not used again.
+            unsafe { self.lib.binding.fmi2FreeInstance(self.c) };
+        }
     }
 }
 

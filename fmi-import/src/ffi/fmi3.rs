@@ -2,7 +2,7 @@
 //! makes. The module's safety argument is in [`super`].
 
 use super::log::{fmi3_message, LogSink};
-use super::{c_string, check, copied, CallResult, EventInfo, Kind, LoadError, Stepped};
+use super::{c_string, check, copied, CallError, CallResult, EventInfo, Health, Kind, LoadError, Status, Stepped};
 use fmi_sys::fmi3 as b;
 use std::ffi::CString;
 use std::sync::Arc;
@@ -71,17 +71,25 @@ pub struct Instance {
     lib: Arc<Library>,
     c: b::fmi3Instance,
     sink: Box<LogSink>,
+    /// What the instance may still be called for (no call after Fatal).
+    health: Health,
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status.
+/// its status; a call the instance's [`Health`] does not allow is refused
+/// without reaching the FMU.
 macro_rules! call {
     ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {{
         // SAFETY: the module's argument: a function found at load, the
         // instance pointer this library returned, arguments as the
         // signature asks (each array's pointer and length from one slice).
-        let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
-        check(stringify!($f), status as u32, &$self.sink)
+        match $self.health.refuse(stringify!($f)) {
+            Some(refused) => Err(refused),
+            None => {
+                let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
+                check(stringify!($f), status as u32, &$self.sink, &mut $self.health)
+            }
+        }
     }};
 }
 
@@ -154,7 +162,7 @@ impl Instance {
         if c.is_null() {
             return Err(LoadError::Instantiate { call, reason: sink.take_errors() });
         }
-        Ok(Instance { lib, c, sink })
+        Ok(Instance { lib, c, sink, health: Health::Healthy })
     }
 
     /// The messages this instance logged.
@@ -191,8 +199,17 @@ impl Instance {
         call!(self, fmi3Terminate())
     }
 
+    /// `Reset`, allowed after Error too; a successful one makes the
+    /// instance healthy again.
     pub fn reset(&mut self) -> CallResult {
-        call!(self, fmi3Reset())
+        call!(self, fmi3Reset())?;
+        self.health = Health::Healthy;
+        Ok(())
+    }
+
+    /// What the instance may still be called for.
+    pub fn health(&self) -> Health {
+        self.health
     }
 
     typed! {
@@ -247,12 +264,18 @@ impl Instance {
         call!(self, fmi3SetBinary(vrs.as_ptr(), vrs.len(), sizes.as_ptr(), ptrs.as_ptr(), ptrs.len()))
     }
 
-    /// `fmi3DoStep`, with where and why the FMU stopped.
+    /// `fmi3DoStep`, with where and why the FMU stopped. The instance was
+    /// made with `earlyReturnAllowed = false`: an early return without
+    /// `terminateSimulation` is an error (as fmusim has it), naming where
+    /// the FMU stopped.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t + h);
         call!(self, fmi3DoStep(t, h, true, &mut event, &mut terminate, &mut early, &mut last))?;
-        let short = (terminate || early) && last.is_finite();
+        if early && !terminate {
+            return Err(early_return(last));
+        }
+        let short = terminate && last.is_finite();
         Ok(Stepped { terminated: terminate, last_time: short.then_some(last), event })
     }
 
@@ -314,9 +337,23 @@ impl Instance {
 
 impl Drop for Instance {
     fn drop(&mut self) {
-        // SAFETY: the module's argument; the instance is not used again.
-        unsafe { self.lib.binding.fmi3FreeInstance(self.c) };
+        // no call at all after Fatal, not even this one
+        if self.health.may_free() {
+            // SAFETY: the module's argument; the instance is not used again.
+            unsafe { self.lib.binding.fmi3FreeInstance(self.c) };
+        }
     }
+}
+
+/// An early return the master did not allow.
+#[cold]
+#[inline(never)]
+fn early_return(last: f64) -> CallError {
+    let reason = format!(
+        "returned early (earlyReturn = true, lastSuccessfulTime = {last} s), which the master does not allow \
+         (it instantiates with earlyReturnAllowed = false)"
+    );
+    CallError { call: "fmi3DoStep", status: Status::Ok, reason: Some(reason) }
 }
 
 /// A string value as C needs it.

@@ -136,22 +136,84 @@ pub struct CallError {
 
 pub type CallResult<T = ()> = Result<T, CallError>;
 
+/// What an instance may still be called for, after what its calls
+/// returned: each standard's state machine, as far as the master goes.
+///
+/// * after `Error` (FMI 2.0 §2.1.3, FMI 3.0 §2.2.3: "fmiFreeInstance or
+///   fmiReset must be called"): only `Reset` (a successful one makes the
+///   instance healthy again), restoring a saved FMU state, and
+///   `FreeInstance` (on drop);
+/// * after `Fatal` (or a status the standard does not define): nothing,
+///   not even `FreeInstance`: the instance is left as it is.
+///
+/// A call that is not allowed is refused without reaching the FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Health {
+    #[default]
+    Healthy,
+    /// A call returned Error (or Pending, which the master never asks for).
+    Failed,
+    /// A call returned Fatal, or a number that is no FMI status.
+    Dead,
+}
+
+impl Health {
+    /// The error of a call the instance may not take now, if it may not.
+    /// Inlined: a healthy instance pays one comparison.
+    #[inline(always)]
+    fn refuse(self, call: &'static str) -> Option<CallError> {
+        if self == Health::Healthy {
+            None
+        } else {
+            self.refused(call)
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn refused(self, call: &'static str) -> Option<CallError> {
+        let after_error = ["Reset", "SetFMUState", "SetFMUstate", "FreeInstance"];
+        let (status, why) = match self {
+            Health::Healthy => return None,
+            Health::Failed if after_error.iter().any(|a| call.ends_with(a)) => return None,
+            Health::Failed => {
+                (Status::Error, "an earlier call returned Error: the standard allows only Reset or FreeInstance now")
+            }
+            Health::Dead => (Status::Fatal, "an earlier call returned Fatal: the standard allows no further call"),
+        };
+        Some(CallError { call, status, reason: Some(format!("not called: {why}")) })
+    }
+
+    /// Whether the instance may be freed (`FreeInstance`) when dropped.
+    fn may_free(self) -> bool {
+        self != Health::Dead
+    }
+}
+
 /// OK and Warning go on (a warning was logged); anything else is an error
-/// with what the instance logged. Inlined into every call, the error
-/// built out of line: the loop's calls pay one comparison each.
+/// with what the instance logged, and Error or Fatal also changes what
+/// the instance may take next ([`Health`]). Inlined into every call, the
+/// error built out of line: the loop's calls pay one comparison each.
 #[inline(always)]
-fn check(call: &'static str, status: u32, sink: &LogSink) -> CallResult {
+fn check(call: &'static str, status: u32, sink: &LogSink, health: &mut Health) -> CallResult {
     if status <= 1 {
         Ok(())
     } else {
-        Err(failed(call, status, sink))
+        Err(failed(call, status, sink, health))
     }
 }
 
 #[cold]
 #[inline(never)]
-fn failed(call: &'static str, status: u32, sink: &LogSink) -> CallError {
-    CallError { call, status: Status::from_number(status), reason: sink.take_errors() }
+fn failed(call: &'static str, status: u32, sink: &LogSink, health: &mut Health) -> CallError {
+    let status = Status::from_number(status);
+    match status {
+        Status::Ok | Status::Warning | Status::Discard => {}
+        // (a Dead instance makes no call: refused before it)
+        Status::Error | Status::Pending => *health = Health::Failed,
+        Status::Fatal | Status::Unknown(_) => *health = Health::Dead,
+    }
+    CallError { call, status, reason: sink.take_errors() }
 }
 
 /// Why a library cannot be used.
