@@ -1,19 +1,32 @@
-//! The fixed-step co-simulation loop. At each communication point t_k the
+//! The fixed-step co-simulation loop, the one every run goes through: a
+//! system's (`run`, campaigns) and one FMU's alone (`simulate`, with its
+//! input table as a [`Stimulus`]). At each communication point t_k the
 //! events due are applied (their inputs set), the values cross the
 //! connections in dependency order (so an FMU whose outputs depend directly
 //! on its inputs computes them from the values of t_k), the row is
-//! recorded, the stop condition is checked, then every FMU steps over
-//! [t_k, t_k + H]. An FMU that ends the simulation in a step ends the run:
-//! the others finish that step, the row of t_k + H is recorded, and the
-//! run is over (without error).
+//! recorded, the stop condition is checked, a stimulus sets its inputs for
+//! the step, then every FMU steps over [t_k, t_k + H].
+//!
+//! An FMU that ends the simulation in a step ends the run (without error):
+//! the others finish that step, and the row of the time it ended is the
+//! last if every FMU is at that time (it ended at t_k + H, or it is the
+//! only FMU); otherwise, the others being at t_k + H, no time has a row of
+//! one instant and the row of t_k is the last.
+//!
+//! One way out, whatever ended the loop (the stop time or condition, an
+//! FMU ending the simulation, an FMU's fault, a recorder's, Ctrl-C): every
+//! FMU past initialization that no call failed with Error or Fatal is
+//! terminated, once ([`Fmu::terminate`]); the first failure of a
+//! `Terminate` is the run's error if it had none, any other a warning.
 
 use crate::error::{Error, Result};
 use crate::exchange::{self, RecordGroup, Transfer};
-use crate::fmu::Cell;
+use crate::fmu::{Cell, Fmu};
 use crate::record::{Kind, Recorder, Trace};
 use crate::schedule::plan;
 use crate::system::System;
 use std::collections::BTreeMap;
+use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 pub use exchange::columns;
@@ -21,6 +34,31 @@ pub use exchange::columns;
 /// Set by the Ctrl-C handler; the loop stops at the next communication
 /// point, keeping every row computed so far.
 pub static INTERRUPTED: AtomicBool = AtomicBool::new(false);
+
+/// Inputs set by the caller at each communication point, after the row of
+/// t_k and before the step from it, as fmpy and fmusim set an input table
+/// (`simulate`): the row of t_k shows the outputs the step to t_k left.
+pub trait Stimulus {
+    /// Set the inputs for `t`: `first`, before the first row (at a
+    /// discontinuity the value before it, t⁻); else for the step from `t`
+    /// (the value after it, t⁺).
+    fn apply(&mut self, fmus: &mut [Fmu], t: f64, first: bool) -> Result<()>;
+}
+
+/// The one way out: every FMU due for it terminated, once. The first
+/// failure is returned, any other logged as a warning.
+fn terminate_all(fmus: &mut [Fmu]) -> Option<Error> {
+    let mut first = None;
+    for f in fmus {
+        if let Err(e) = f.terminate() {
+            match first {
+                None => first = Some(e),
+                Some(_) => log::warn!("{e}"),
+            }
+        }
+    }
+    first
+}
 
 /// An FMU that ended the simulation: which instance, and when.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -122,12 +160,25 @@ pub struct Started<'s> {
 
 /// Set the structural parameters, order the transfers (an algebraic loop
 /// is refused), set the other parameters and initialize.
+/// A refusal terminates the FMUs it left initialized (a failure to, a
+/// warning): nothing is left for the caller to end.
 pub fn start(sys: &mut System) -> Result<Started<'_>> {
-    exchange::configure(sys)?;
-    let transfers =
-        plan(sys)?.into_iter().map(|b| Transfer::new(b.clone(), sys.fmus[b.src].fmi_version == 3)).collect();
-    let (parameters, ended_at_start) = exchange::initialize(sys)?;
-    Ok(Started { sys, transfers, parameters, ended_at_start })
+    let begun = (|| {
+        exchange::configure(sys)?;
+        let transfers: Vec<Transfer> =
+            plan(sys)?.into_iter().map(|b| Transfer::new(b.clone(), sys.fmus[b.src].fmi_version == 3)).collect();
+        let (parameters, ended_at_start) = exchange::initialize(sys)?;
+        Ok((transfers, parameters, ended_at_start))
+    })();
+    match begun {
+        Ok((transfers, parameters, ended_at_start)) => Ok(Started { sys, transfers, parameters, ended_at_start }),
+        Err(e) => {
+            if let Some(t) = terminate_all(&mut sys.fmus) {
+                log::warn!("{t}");
+            }
+            Err(e)
+        }
+    }
 }
 
 /// Where the loop stopped: the time and step of the last communication
@@ -166,29 +217,34 @@ struct Stepper<'a> {
 
 impl Stepper<'_> {
     /// Communication point k: the events due, the transfers, the row (to
-    /// `recorder`), the stop condition, then the step to k + 1. `Ok(None)`
-    /// goes on; an FMU's fault is a [`Stop`] with its error, a recorder's
-    /// is returned as it is.
+    /// `recorder`), the stop condition, the stimulus, then the step to
+    /// k + 1. `Continue` goes on; an FMU's fault is a [`Stop`] with its
+    /// error, a recorder's is returned as it is. Nothing is terminated
+    /// here: the loop's one way out does it ([`Started::run_with`]).
     fn point(
         &mut self,
         k: usize,
         recorder: &mut dyn Recorder,
         progress: Option<&indicatif::ProgressBar>,
-    ) -> Result<Option<Stop>> {
+        stimulus: &mut Option<&mut dyn Stimulus>,
+    ) -> Result<ControlFlow<Stop>> {
         let (t, h) = (self.sys.start_time + k as f64 * self.sys.step, self.sys.step);
         self.row[0] = self.clock.time(k);
         let t_decimal = self.row[0];
-        let fault = |error| Ok(Some(Stop { error: Some(error), ..Stop::at(t_decimal, k) }));
+        let fault = |error| Ok(ControlFlow::Break(Stop { error: Some(error), ..Stop::at(t_decimal, k) }));
         let stop = match self.exchange(t) {
             Ok(stop) => stop,
             Err(e) => return fault(e),
         };
         recorder.row(&self.row, &self.cells)?;
         if stop || k == self.n_max || self.ending.is_some() {
-            for f in &mut self.sys.fmus {
-                f.terminate();
+            let ended_by = self.ending.take();
+            return Ok(ControlFlow::Break(Stop { by_condition: stop, ended_by, ..Stop::at(t_decimal, k) }));
+        }
+        if let Some(s) = stimulus {
+            if let Err(e) = s.apply(&mut self.sys.fmus, t, false) {
+                return fault(e);
             }
-            return Ok(Some(Stop { by_condition: stop, ended_by: self.ending.take(), ..Stop::at(t_decimal, k) }));
         }
         for i in 0..self.sys.fmus.len() {
             match self.sys.fmus[i].do_step(t, h) {
@@ -201,20 +257,39 @@ impl Stepper<'_> {
             }
         }
         if let Some(e) = self.ending.clone().filter(|e| e.t < t + h - crate::fmu::EVENT_TIME_TOLERANCE) {
-            // ended within the step: no row of t_k + H, the run ends at t_k
-            for f in &mut self.sys.fmus {
-                f.terminate();
-            }
-            return Ok(Some(Stop { ended_by: Some(e), ..Stop::at(t_decimal, k) }));
+            return self.ended_within_step(e, k, recorder);
         }
         if let (Some(p), 0) = (progress, k % 1000) {
             p.set_position(k as u64);
         }
         if INTERRUPTED.load(Ordering::Relaxed) {
             let t = self.clock.time(k + 1);
-            return Ok(Some(Stop { error: Some(Error::Interrupted { t }), ..Stop::at(t, k + 1) }));
+            return Ok(ControlFlow::Break(Stop { error: Some(Error::Interrupted { t }), ..Stop::at(t, k + 1) }));
         }
-        Ok(None)
+        Ok(ControlFlow::Continue(()))
+    }
+
+    /// An FMU ended the simulation at `e.t`, within the step from t_k: a
+    /// lone FMU is at that time, and its row there is the last; in a
+    /// system the others are at t_k + H, and the row of t_k was the last.
+    fn ended_within_step(&mut self, e: EndedBy, k: usize, recorder: &mut dyn Recorder) -> Result<ControlFlow<Stop>> {
+        self.ending = None;
+        if self.sys.fmus.len() != 1 {
+            return Ok(ControlFlow::Break(Stop { ended_by: Some(e), ..Stop::at(self.row[0], k) }));
+        }
+        self.row[0] = e.t;
+        let at = Stop::at(e.t, k + 1);
+        if let Err(error) = self.read() {
+            return Ok(ControlFlow::Break(Stop { error: Some(error), ..at }));
+        }
+        recorder.row(&self.row, &self.cells)?;
+        Ok(ControlFlow::Break(Stop { ended_by: Some(e), ..at }))
+    }
+
+    /// The transfers and the row (its time already in `row[0]`).
+    fn read(&mut self) -> Result<()> {
+        exchange::transfer(self.sys, self.transfers, &mut self.real)?;
+        exchange::read_row(self.sys, &mut self.groups, &mut self.row, &mut self.cells, &mut self.real)
     }
 
     /// The events due at t, the transfers and the row; whether the stop
@@ -226,8 +301,7 @@ impl Stepper<'_> {
             self.next_event += 1;
             self.event_times.push(t_decimal);
         }
-        exchange::transfer(self.sys, self.transfers, &mut self.real)?;
-        exchange::read_row(self.sys, &mut self.groups, &mut self.row, &mut self.cells, &mut self.real)?;
+        self.read()?;
         Ok(match (&self.sys.stop_when, self.stop_col) {
             (None, _) => false,
             (Some(_), Some(c)) => self.row[c] != 0.0,
@@ -240,6 +314,11 @@ impl Stepper<'_> {
 }
 
 impl Started<'_> {
+    /// The system, configured and initialized (its arrays sized).
+    pub fn system(&self) -> &System {
+        self.sys
+    }
+
     /// The column names of the rows (as [`columns`]).
     pub fn columns(&self) -> Vec<String> {
         columns(self.sys)
@@ -271,9 +350,21 @@ impl Started<'_> {
 
     /// The stepping loop, the one every run goes through: at each
     /// communication point transfer, read the row, hand it to `recorder`,
-    /// check the stop condition, step every FMU. One way out: the
-    /// recorder flushed, whatever stopped the loop.
+    /// check the stop condition, step every FMU. One way out, whatever
+    /// stopped the loop: every FMU due for it terminated, once, then the
+    /// recorder flushed.
     pub fn run(self, recorder: &mut dyn Recorder, progress: Option<&indicatif::ProgressBar>) -> Result<Ended> {
+        self.run_with(recorder, progress, None)
+    }
+
+    /// [`Started::run`], with `stimulus` setting inputs before the first
+    /// row and before each step (`simulate`'s input table).
+    pub fn run_with(
+        self,
+        recorder: &mut dyn Recorder,
+        progress: Option<&indicatif::ProgressBar>,
+        mut stimulus: Option<&mut dyn Stimulus>,
+    ) -> Result<Ended> {
         let Started { sys, mut transfers, parameters, ended_at_start } = self;
         let stop_col = sys.stop_when.as_ref().and_then(|s| {
             let mut col = 1;
@@ -304,15 +395,38 @@ impl Started<'_> {
             transfers: &mut transfers,
             sys,
         };
-        let mut stepped = Ok(None);
-        for k in 0..=n_max {
-            stepped = stepper.point(k, recorder, progress);
-            if !matches!(stepped, Ok(None)) {
-                break;
-            }
-        }
+        let first = match &mut stimulus {
+            Some(s) => s.apply(&mut stepper.sys.fmus, stepper.sys.start_time, true),
+            None => Ok(()),
+        };
+        let stepped = match first {
+            Err(error) => Ok(Stop { error: Some(error), ..Stop::at(stepper.clock.time(0), 0) }),
+            Ok(()) => (0..=n_max)
+                .map(|k| stepper.point(k, recorder, progress, &mut stimulus))
+                .find_map(|p| match p {
+                    Ok(ControlFlow::Continue(())) => None,
+                    Ok(ControlFlow::Break(stop)) => Some(Ok(stop)),
+                    Err(e) => Some(Err(e)),
+                })
+                .unwrap_or_else(|| Ok(Stop::at(stepper.clock.time(n_max), n_max))),
+        };
+        // the one way out
+        let terminated = terminate_all(&mut stepper.sys.fmus);
         let flushed = recorder.flush();
-        let stop = stepped?.expect("the loop stops at k = n_max");
+        let mut stop = match stepped {
+            Ok(stop) => stop,
+            Err(e) => {
+                if let Some(t) = terminated {
+                    log::warn!("{t}");
+                }
+                return Err(e);
+            }
+        };
+        match (&stop.error, terminated) {
+            (None, Some(t)) => stop.error = Some(t),
+            (Some(_), Some(t)) => log::warn!("{t}"),
+            (_, None) => {}
+        }
         flushed?;
         Ok(Ended {
             trace: (),

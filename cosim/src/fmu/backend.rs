@@ -7,7 +7,7 @@
 use super::buffer::Buffer;
 use super::events::Integrated;
 use fmi_import::ffi::{fmi2, fmi3};
-use fmi_import::{CallError, CallResult, EventInfo, Stepped};
+use fmi_import::{CallError, CallResult, EventInfo, Health, Stepped};
 use std::ffi::CString;
 
 pub enum Backend {
@@ -247,8 +247,14 @@ impl Backend {
         }
     }
 
-    pub fn terminate(&mut self) {
-        by_version!(self, i => { let _ = i.terminate(); }, j => { let _ = j.terminate(); })
+    pub fn terminate(&mut self) -> CallResult {
+        by_version!(self, i => i.terminate(), j => j.terminate())
+    }
+
+    /// What the instance may still be called for (fmi-import's record of
+    /// what its calls returned).
+    pub fn health(&self) -> Health {
+        by_version!(self, i => i.health(), j => j.health())
     }
 
     /// The errors the instance logged and no failed call has taken.

@@ -23,7 +23,7 @@ use crate::error::{Error, Result, ValueFault};
 use backend::Backend;
 use events::Integrated;
 use fmi_import::ffi::{fmi2, fmi3};
-use fmi_import::{Archive, CallError, Kind, Library, LogSink, Standard, Stepped};
+use fmi_import::{Archive, CallError, Health, Kind, Library, LogSink, Standard, Stepped};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -112,6 +112,9 @@ pub struct Fmu {
     // field order: the instance is freed before the library is unloaded,
     // and the library before the unpacked archive is removed
     backend: Backend,
+    /// Past `exitInitializationMode` and not terminated or reset since:
+    /// `terminate` is due (once).
+    running: bool,
     _library: Library,
     _archive: Archive,
 }
@@ -255,6 +258,7 @@ impl Fmu {
             description: md,
             by_name,
             backend,
+            running: false,
             _library: library,
             _archive: archive,
         })
@@ -365,7 +369,11 @@ impl Fmu {
 
     /// Leave initialization; `Ok(true)` if the FMU ended the simulation there.
     pub fn exit_initialization(&mut self) -> Result<bool> {
-        self.backend.exit_initialization().map_err(|e| self.fail("", e))
+        let left = self.backend.exit_initialization();
+        // past it unless the FMU itself failed (a Model Exchange FMU's
+        // event iteration may fail in the master's integrator after it)
+        self.running = left.is_ok() || self.healthy();
+        left.map_err(|e| self.fail("", e))
     }
 
     #[inline(always)]
@@ -376,13 +384,42 @@ impl Fmu {
         }
     }
 
-    pub fn terminate(&mut self) {
-        self.backend.terminate()
+    /// `Terminate`, once, on an instance past initialization that no call
+    /// failed with Error or Fatal (the standard allows it on no other);
+    /// on any other instance, or a second time, nothing is called.
+    pub fn terminate(&mut self) -> Result<()> {
+        if !std::mem::take(&mut self.running) || !self.healthy() {
+            return Ok(());
+        }
+        self.backend.terminate().map_err(|e| self.fail("", e))
+    }
+
+    /// No call of this instance returned Error or Fatal (since a reset).
+    pub fn healthy(&self) -> bool {
+        self.backend.health() == Health::Healthy
+    }
+
+    /// `Terminate` is due: past initialization, healthy, not terminated.
+    pub fn needs_terminate(&self) -> bool {
+        self.running && self.healthy()
     }
 
     /// Back to the state after instantiation (start values), for the next
     /// run of a campaign on the same instance.
     pub fn reset(&mut self) -> Result<()> {
+        self.running = false;
         self.backend.reset().map_err(|e| self.fail("", e))
+    }
+}
+
+impl Drop for Fmu {
+    /// A run that never reached the stepping loop's end (its caller
+    /// failed between [`crate::start`] and the run): terminate what is
+    /// due, a failure a warning. The loop's own way out has already
+    /// terminated every instance, so this calls nothing then.
+    fn drop(&mut self) {
+        if let Err(e) = self.terminate() {
+            log::warn!("{e}");
+        }
     }
 }
