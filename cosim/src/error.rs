@@ -33,6 +33,13 @@ pub enum Error {
     /// the form fmi-import's calls take; this is the error as such.)
     #[error(transparent)]
     Integration(#[from] IntegrationError),
+    /// An experiment (start, stop, step) that cannot be run.
+    #[error("{}: {} = {fault}", path.display(), match fault.field {
+        crate::system::Field::Start => "start_time",
+        crate::system::Field::Stop => "stop_time",
+        crate::system::Field::Step => "step",
+    })]
+    Experiment { path: PathBuf, fault: crate::system::ExperimentFault },
     /// Connections the engine cannot order or transfer.
     #[error("{0}")]
     Schedule(String),

@@ -94,6 +94,9 @@ pub fn configure(sys: &mut System) -> Result<()> {
     for p in sys.record.iter_mut().chain(sys.stop_when.iter_mut()) {
         refresh(&fmus, p);
     }
+    for (p, _) in &mut sys.parameters {
+        refresh(&fmus, p);
+    }
     for c in &mut sys.connections {
         refresh(&fmus, &mut c.from);
         refresh(&fmus, &mut c.to);

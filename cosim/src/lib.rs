@@ -9,8 +9,10 @@
 //! * [`fmu`]: one FMU instance, variables by name (Co-Simulation, or Model
 //!   Exchange integrated here);
 //! * [`schedule`]: the order of the transfers (feedthrough, algebraic loops);
-//! * [`stepping`]: the one stepping loop ([`run_with`], and [`run`] keeping
-//!   the rows in memory);
+//! * [`stepping`]: the one stepping loop, for a system and for one FMU
+//!   alone ([`run_with`], and [`run`] keeping the rows in memory), with its
+//!   one way out;
+//! * [`Experiment`]: start, stop and step, and their one check;
 //! * [`record`]: where the rows go ([`record::Recorder`]): `results.csv` as
 //!   the run goes, the trace in memory, or nothing;
 //! * [`capture`]: the FMUs' log messages, per thread;
@@ -27,4 +29,5 @@ pub mod stepping;
 pub mod system;
 
 pub use error::{Error, Result, ValueFault};
-pub use stepping::{columns, run, run_with, start, Clock, Ended, EndedBy, Outcome, Started, INTERRUPTED};
+pub use stepping::{columns, run, run_with, start, Clock, Ended, EndedBy, Outcome, Started, Stimulus, INTERRUPTED};
+pub use system::{Experiment, ExperimentFault, Field};

@@ -45,6 +45,58 @@ pub struct System {
     pub discrete_as_reals: bool,
 }
 
+/// The experiment a run takes: start, stop and communication step (s).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Experiment {
+    pub start: f64,
+    pub stop: f64,
+    pub step: f64,
+}
+
+/// The number of an [`Experiment`] at fault.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    Start,
+    Stop,
+    Step,
+}
+
+/// Why an experiment cannot be run: which number, its value, and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{value} {why}")]
+pub struct ExperimentFault {
+    pub field: Field,
+    pub value: f64,
+    pub why: String,
+}
+
+impl Experiment {
+    /// The one check of an experiment, whoever gives it (a system file and
+    /// `run`'s flags, `simulate`'s flags and the model description, a
+    /// campaign): finite times, a run that ends after it starts, a
+    /// positive step no longer than the run.
+    pub fn check(&self) -> std::result::Result<(), ExperimentFault> {
+        let fault = |field, value, why: String| Err(ExperimentFault { field, value, why });
+        for (field, t) in [(Field::Start, self.start), (Field::Stop, self.stop), (Field::Step, self.step)] {
+            if let Some(why) = system_format::not_a_time(t) {
+                return fault(field, t, why);
+            }
+        }
+        if self.step <= 0.0 {
+            return fault(Field::Step, self.step, "must be > 0 (the communication step, in seconds)".into());
+        }
+        if self.stop <= self.start {
+            return fault(Field::Stop, self.stop, format!("must be > {} (the start time, in seconds)", self.start));
+        }
+        if self.step > self.stop - self.start {
+            let why =
+                format!("is longer than the run ({} s to {} s): not one step would be taken", self.start, self.stop);
+            return fault(Field::Step, self.step, why);
+        }
+        Ok(())
+    }
+}
+
 /// Inputs set at a time of the run (`[[event]]` of the system file).
 #[derive(Debug, Clone)]
 pub struct Event {
@@ -85,6 +137,8 @@ impl System {
         let models: Vec<Model<'_, VarInfo>> =
             fmus.iter().map(|f| Model { model_name: &f.model_name, vars: &f.vars }).collect();
         let r = resolve_with(&file, &src, &models, overrides)?;
+        let experiment = Experiment { start: r.start_time, stop: r.stop_time, step: r.step };
+        experiment.check().map_err(|fault| Error::Experiment { path: path.to_path_buf(), fault })?;
         let port = |p: system_format::Port| Port { fmu: p.instance, var: fmus[p.instance].vars[p.var].clone() };
         let parameters: Vec<(Port, Value)> = r.parameters.iter().map(|(p, v)| (port(*p), v.clone())).collect();
         let origins =
@@ -127,6 +181,41 @@ impl System {
             record_every: r.record_every,
             discrete_as_reals: r.discrete_as_reals,
         })
+    }
+
+    /// One FMU alone (`simulate`): no connections, no events, `record`
+    /// recorded at every communication point, `parameters` set before
+    /// initialization (structural ones in configuration mode) with where
+    /// each was given. The experiment is checked.
+    pub fn of_one(
+        fmu: Fmu,
+        e: Experiment,
+        parameters: Vec<(Port, Value)>,
+        origins: Vec<String>,
+        record: Vec<Port>,
+    ) -> Result<System> {
+        e.check().map_err(|fault| Error::Experiment { path: fmu.path.clone(), fault })?;
+        let origins = parameters.iter().zip(origins).map(|((p, _), o)| ((p.fmu, p.var.ty, p.var.vr), o)).collect();
+        Ok(System {
+            path: fmu.path.clone(),
+            start_time: e.start,
+            stop_time: e.stop,
+            step: e.step,
+            fmus: vec![fmu],
+            parameters,
+            origins,
+            connections: Vec::new(),
+            stop_when: None,
+            record,
+            events: Vec::new(),
+            record_every: 1,
+            discrete_as_reals: false,
+        })
+    }
+
+    /// The experiment the system runs.
+    pub fn experiment(&self) -> Experiment {
+        Experiment { start: self.start_time, stop: self.stop_time, step: self.step }
     }
 
     /// The communication steps from the start time to the stop time.

@@ -17,10 +17,11 @@
 //! numbers by their largest deviation relative to the column's largest
 //! magnitude, everything else as text.
 
-use crate::fmu::{Cell, Fmu, Interface, LoadOptions, ModelDescription};
-use crate::record::{Kind, Recorder, Trace};
-use crate::simulate::{prepare, read_inputs, simulate, Experiment, Outputs};
+use crate::fmu::{Cell, Interface, LoadOptions, ModelDescription};
+use crate::record::{Kind, Trace};
+use crate::simulate::run_one;
 use anyhow::{anyhow, bail, Context, Result};
+use cosim::Experiment;
 use model_description::read::tree;
 use std::path::{Path, PathBuf};
 
@@ -90,7 +91,7 @@ fn find(dir: &Path, fmu: &Path) -> Result<Reference> {
             experiment_stop: number("stopTime"),
             experiment_step: number("stepSize"),
             stimuli: named(e.child("Stimuli").and_then(file))?,
-            result: named(Some(result))?.expect("given"),
+            result: named(Some(result))?.unwrap_or_default(),
         });
     }
     let result = root
@@ -98,7 +99,7 @@ fn find(dir: &Path, fmu: &Path) -> Result<Reference> {
         .find(|r| r.attr("role") == Some("result"))
         .and_then(file)
         .ok_or_else(|| anyhow!("{}: names no <Experiment> and no <Related role=\"result\">", path.display()))?;
-    let result = named(Some(result))?.expect("given");
+    let result = named(Some(result))?.unwrap_or_default();
     Ok(Reference { experiment_start: None, experiment_stop: None, experiment_step: None, stimuli: None, result })
 }
 
@@ -238,16 +239,21 @@ pub fn check(path: &Path, mut opts: LoadOptions, sets: &[String], tolerance: f64
     if let Some(start) = r.experiment_start {
         e.start = start;
     }
-    let mut fmu: Fmu = prepare(path, opts, sets)?;
-    let inputs = r.stimuli.as_ref().map(|p| read_inputs(p, &fmu)).transpose()?;
-    fmu.setup(e.start, e.stop)?;
-    let ended_at_start = fmu.exit_initialization()?;
-    let outputs = Outputs::of(&fmu);
-    let mut trace = Trace::new(outputs.columns.clone()).with_cells();
-    let run_e = if ended_at_start { Experiment { stop: e.start, ..e } } else { e };
-    let simulated = simulate(&mut fmu, run_e, inputs.as_ref(), &mut trace as &mut dyn Recorder)?;
-    fmu.terminate();
-    let deviations = compare(&Ours { trace: &trace, kinds: &outputs.kinds }, &reference)?;
+    let one = crate::simulate::OneFmu {
+        path,
+        opts,
+        sets,
+        outputs: &[],
+        experiment: e,
+        input: r.stimuli.as_deref(),
+        hold_inputs: false,
+    };
+    let (trace, columns, ended) = run_one(&one, |c| Ok(Trace::new(c.names.clone()).with_cells()))?;
+    let ended = ended?;
+    if let Some(e) = ended.error {
+        return Err(e.into());
+    }
+    let deviations = compare(&Ours { trace: &trace, kinds: &columns.kinds }, &reference)?;
     let name = r.result.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     crate::outln!(
         "{}: the reference experiment (t = {} to {} s, step {} s{}) against {name}: {} rows{}",
@@ -255,9 +261,9 @@ pub fn check(path: &Path, mut opts: LoadOptions, sets: &[String], tolerance: f64
         e.start,
         e.stop,
         e.step,
-        if inputs.is_some() { ", with its stimuli" } else { "" },
-        simulated.rows,
-        simulated.ended_by_fmu.map_or(String::new(), |t| format!(", the FMU ended the simulation at t = {t} s"))
+        if r.stimuli.is_some() { ", with its stimuli" } else { "" },
+        trace.rows.len(),
+        ended.ended_by.map_or(String::new(), |by| format!(", the FMU ended the simulation at t = {} s", by.t))
     );
     let width = deviations.iter().map(|d| d.column.chars().count()).max().unwrap_or(6).max(6);
     let mut failed = Vec::new();

@@ -1,17 +1,30 @@
 //! `simulate`: one FMU alone, inputs from a CSV, outputs to a CSV, like
 //! `fmpy simulate` and fmusim. Every variable type; an array's elements in
-//! columns of their own (`y[1]`, `y[2]`, …). Input rows hold from their
-//! time on; at a repeated time the later row applies (fmpy's convention at
-//! a discontinuity). Outputs are sampled as fmpy samples them: the row of
-//! t_k after the step to t_k, before the inputs of t_k are set. A Model
-//! Exchange FMU is integrated by the master's solver, with its events. An
-//! FMU that ends the simulation ends it: its last row, and a line saying
-//! so, exit status 0. `--check-reference` replays the FMU's own reference
+//! columns of their own (`y[1]`, `y[2]`, …). The run is the engine's one
+//! stepping loop ([`cosim::Started::run_with`]) on a system of this one
+//! FMU: the same configuration and initialization as `run`, the same rule
+//! for the last row, the same one check of the experiment.
+//!
+//! Inputs as fmpy and fmusim set them: a continuous Real input (Float32,
+//! Float64, continuous variability) is interpolated linearly between the
+//! rows around the time, a discrete one (Integer, Boolean, String, a
+//! discrete or tunable Real, ...) holds its row's value until the next
+//! row; at a time given twice (an input event) the earlier row is the
+//! value before it (the first row, at the start) and the later row the
+//! value after it (for the step from it). `--hold-inputs` holds every
+//! input, as earlier releases did. Outputs are sampled as fmpy samples
+//! them: the row of t_k after the step to t_k, before the inputs of t_k
+//! are set. A Model Exchange FMU is integrated by the master's solver,
+//! with its events, its inputs held over each communication step. An FMU
+//! that ends the simulation ends it: its last row, and a line saying so,
+//! exit status 0. `--check-reference` replays the FMU's own reference
 //! experiment (FMI-LS-REF) and compares ([`crate::reference`]).
 
-use crate::fmu::{Buffer, Causality, Cell, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarInfo, VarType};
+use crate::fmu::{Buffer, Causality, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarInfo, VarType};
 use crate::record::{CsvSink, Kind, Recorder};
+use crate::system::{Port, System};
 use anyhow::{anyhow, bail, Context, Result};
+use cosim::{Ended, Experiment, Field};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -20,10 +33,19 @@ pub struct Args {
     fmu: PathBuf,
     /// Input table: a `time` column and columns named like the FMU's inputs
     /// (an array as `u[1]`, `u[2]`, … or one `u` cell, spaces between);
-    /// a row holds from its time on. Without it every input keeps its start
-    /// value (see `gannet-master info`) or its --set value
+    /// continuous Real inputs interpolated linearly between rows, the
+    /// others held, a time given twice an input event. Without it every
+    /// input keeps its start value (see `gannet-master info`) or its --set value
     #[arg(long)]
     input: Option<PathBuf>,
+    /// Hold every input of --input from its row's time to the next row's
+    /// (no interpolation), as earlier releases did
+    #[arg(long)]
+    hold_inputs: bool,
+    /// Record only this variable (repeatable; any variable of the FMU, an
+    /// array whole) [default: every output]
+    #[arg(long = "output-variable", value_name = "NAME")]
+    output_variables: Vec<String>,
     /// Stop time (s) [default: the FMU's default experiment's, else 10]
     #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
     stop_time: Option<f64>,
@@ -57,33 +79,17 @@ pub struct Args {
     check_tolerance: f64,
 }
 
-/// The experiment a run takes: start, stop, step.
-#[derive(Debug, Clone, Copy)]
-pub struct Experiment {
-    pub start: f64,
-    pub stop: f64,
-    pub step: f64,
-}
-
-/// A positive, finite step no longer than a positive, finite run, as `run`
-/// would accept from a system file. Checked before the FMU is loaded, so
-/// that nothing is written for a refused one.
-fn check_experiment(e: Experiment) -> Result<()> {
-    for (flag, t) in [("--step", e.step), ("--stop-time", e.stop)] {
-        if let Some(why) = cosim::fmu::not_a_time(t) {
-            bail!("{flag} {t} {why}");
-        }
-    }
-    if e.step <= 0.0 {
-        bail!("--step {} must be > 0 (the communication step, in seconds)", e.step);
-    }
-    if e.stop <= e.start {
-        bail!("--stop-time {} must be > 0 (seconds, after the start {})", e.stop, e.start);
-    }
-    if e.step > e.stop - e.start {
-        bail!("--step {} is longer than --stop-time {}: not one step would be taken", e.step, e.stop);
-    }
-    Ok(())
+/// The engine's one check of the experiment, its fault named by the flag
+/// that gives the number (or the model description, for the start).
+pub fn check_experiment(e: &Experiment) -> Result<()> {
+    e.check().map_err(|fault| {
+        let flag = match fault.field {
+            Field::Start => "the default experiment's startTime",
+            Field::Stop => "--stop-time",
+            Field::Step => "--step",
+        };
+        anyhow!("{flag} {fault}")
+    })
 }
 
 /// An input column: the variable, and the element it sets (None: all of
@@ -99,6 +105,10 @@ pub struct Inputs {
     times: Vec<f64>,
     vars: Vec<VarInfo>,
     rows: Vec<Vec<Buffer>>,
+    /// Every input held (`--hold-inputs`): no interpolation, no input event.
+    hold: bool,
+    /// The time of the first values set (before the first row).
+    first_at: Option<f64>,
 }
 
 /// The variable a column names: itself, or an element of an array
@@ -155,7 +165,7 @@ pub fn read_inputs(path: &Path, fmu: &Fmu) -> Result<Inputs> {
             None => vars.iter().map(|v| flatten(start_value(fmu, v))).collect(),
         };
         for (c, cell) in columns.iter().zip(rec.iter().skip(1)) {
-            let k = vars.iter().position(|v| v.vr == c.var.vr && v.ty == c.var.ty).expect("listed");
+            let Some(k) = vars.iter().position(|v| v.vr == c.var.vr && v.ty == c.var.ty) else { continue };
             let elements = if c.element.is_some() { 1 } else { c.var.elements };
             let value = cosim::fmu::value_from_text(c.var.ty, Some(elements), cell).ok_or_else(|| {
                 anyhow!(
@@ -182,7 +192,7 @@ pub fn read_inputs(path: &Path, fmu: &Fmu) -> Result<Inputs> {
         times.push(time);
         rows.push(row);
     }
-    Ok(Inputs { times, vars, rows })
+    Ok(Inputs { times, vars, rows, hold: false, first_at: None })
 }
 
 /// A value's elements, one by one.
@@ -207,153 +217,180 @@ fn start_value(fmu: &Fmu, v: &VarInfo) -> Value {
     cosim::fmu::value_from_text(v.ty, Some(v.elements), &text).unwrap_or_else(|| v.buffer().to_value())
 }
 
+/// Where a time falls in the table: the row whose value a held input
+/// takes, and for a continuous one the next row and how far towards it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct At {
+    row: usize,
+    towards: Option<(usize, f64)>,
+}
+
 impl Inputs {
-    /// Set the inputs of the last row at or before `t`.
-    fn apply(&self, fmu: &mut Fmu, t: f64) -> Result<()> {
+    /// Hold every input (`--hold-inputs`).
+    pub fn held(self) -> Inputs {
+        Inputs { hold: true, ..self }
+    }
+
+    /// Where `t` falls. A row within 1e-9 (relative) of `t` is at `t`:
+    /// after an event the last of them, before it the first. Before the
+    /// first row the first holds, after the last the last.
+    fn at(&self, t: f64, after: bool) -> Option<At> {
         let eps = 1e-9 * t.abs().max(1.0);
-        if let Some(i) = self.times.iter().rposition(|&ti| ti <= t + eps) {
-            for (v, buf) in self.vars.iter().zip(&self.rows[i]) {
-                fmu.set(&[v.vr], buf, v.is_discrete())?;
+        let last_at_or_before = self.times.iter().rposition(|&ti| ti <= t + eps);
+        let row = if after || self.hold {
+            last_at_or_before.unwrap_or(0)
+        } else {
+            match self.times.iter().position(|&ti| (ti - t).abs() <= eps) {
+                Some(first) => first,
+                None => last_at_or_before.unwrap_or(0),
+            }
+        };
+        let t0 = *self.times.get(row)?;
+        let next = row + 1;
+        let towards = match self.times.get(next) {
+            Some(&t1) if !self.hold && last_at_or_before.is_some() && (t - t0).abs() > eps && t1 > t0 => {
+                Some((next, (t - t0) / (t1 - t0)))
+            }
+            _ => None,
+        };
+        Some(At { row, towards })
+    }
+
+    /// Set the inputs at `t` (`after`: the values after an event there).
+    fn set_at(&self, fmu: &mut Fmu, t: f64, after: bool) -> cosim::Result<()> {
+        let Some(at) = self.at(t, after) else { return Ok(()) };
+        for (k, v) in self.vars.iter().enumerate() {
+            let held = &self.rows[at.row][k];
+            match (at.towards, held) {
+                (Some((next, f)), Buffer::F64(x0)) if !v.is_discrete() => {
+                    let Buffer::F64(x1) = &self.rows[next][k] else { continue };
+                    // fmusim's form: exact where the two rows are equal
+                    let x: Vec<f64> = x0.iter().zip(x1).map(|(a, b)| a + f * (b - a)).collect();
+                    fmu.set(&[v.vr], &Buffer::F64(x), false)?;
+                }
+                (Some((next, f)), Buffer::F32(x0)) if !v.is_discrete() => {
+                    let Buffer::F32(x1) = &self.rows[next][k] else { continue };
+                    let x: Vec<f32> = x0.iter().zip(x1).map(|(a, b)| a + (f as f32) * (b - a)).collect();
+                    fmu.set(&[v.vr], &Buffer::F32(x), false)?;
+                }
+                _ => fmu.set(&[v.vr], held, v.is_discrete())?,
             }
         }
         Ok(())
     }
 }
 
-/// The recorded outputs of one FMU: every output (not Clocks), arrays by element.
-pub struct Outputs {
-    vars: Vec<VarInfo>,
-    bufs: Vec<Buffer>,
-    pub columns: Vec<String>,
+impl cosim::Stimulus for Inputs {
+    /// Before the first row the values before an event at the start; for
+    /// each step the values after an event at its start. At the start the
+    /// table is set again only where it has an event there, so that an
+    /// FMU sees each value once.
+    fn apply(&mut self, fmus: &mut [Fmu], t: f64, first: bool) -> cosim::Result<()> {
+        let [fmu] = fmus else { return Ok(()) };
+        if first {
+            self.first_at = Some(t);
+            return self.set_at(fmu, t, self.hold);
+        }
+        if self.first_at == Some(t) && self.at(t, true) == self.at(t, self.hold) {
+            return Ok(());
+        }
+        self.set_at(fmu, t, true)
+    }
+}
+
+/// What a run of one FMU is: the archive, how it is loaded, what is set
+/// and recorded, the experiment, the input table.
+pub struct OneFmu<'a> {
+    pub path: &'a Path,
+    pub opts: LoadOptions,
+    /// `name=value` of `--set`.
+    pub sets: &'a [String],
+    /// `--output-variable`: empty for every output.
+    pub outputs: &'a [String],
+    pub experiment: Experiment,
+    pub input: Option<&'a Path>,
+    pub hold_inputs: bool,
+}
+
+/// The columns of a run: names (`time` first) and how each is written.
+pub struct Columns {
+    pub names: Vec<String>,
     pub kinds: Vec<Kind>,
 }
 
-impl Outputs {
-    pub fn of(fmu: &Fmu) -> Outputs {
-        let vars: Vec<VarInfo> = fmu.outputs().filter(|v| v.ty != VarType::Clock).cloned().collect();
-        let mut columns = vec!["time".to_string()];
-        let mut kinds = vec![Kind::Float64];
-        for v in &vars {
-            if v.sizes.is_empty() {
-                columns.push(v.name.clone());
-            } else {
-                columns.extend(cosim::exchange::element_names(v).into_iter().map(|e| format!("{}{e}", v.name)));
-            }
-            kinds.extend(std::iter::repeat_n(Kind::of(v.ty, v.fmi3), v.elements));
-        }
-        let bufs = vars.iter().map(VarInfo::buffer).collect();
-        Outputs { vars, bufs, columns, kinds }
-    }
-
-    /// The row at `t`: floats and the exact cells.
-    fn read(&mut self, fmu: &mut Fmu, t: f64, row: &mut Vec<f64>, cells: &mut Vec<Cell>) -> Result<()> {
-        row.clear();
-        cells.clear();
-        row.push(t);
-        for (v, buf) in self.vars.iter().zip(&mut self.bufs) {
-            fmu.get(&[v.vr], buf)?;
-            for i in 0..buf.len() {
-                row.push(buf.number(i));
-                cells.extend(buf.cell(i));
-            }
-        }
-        Ok(())
-    }
+/// Load the FMU, configure and initialize it as `run` does (the engine's
+/// [`cosim::start`]), read the input table, open the recorder with `open`
+/// (only once all of that has gone well), and run the engine's loop. The
+/// run's own result comes with the recorder: an FMU's fault is in the
+/// [`Ended`], a recorder's is the error.
+pub fn run_one<R: Recorder>(
+    one: &OneFmu<'_>,
+    open: impl FnOnce(&Columns) -> Result<R>,
+) -> Result<(R, Columns, cosim::Result<Ended>)> {
+    let fmu = Fmu::load_with(one.path, "instance", one.opts)?;
+    let (parameters, origins) = parameters(&fmu, one.sets)?;
+    let record = recorded(&fmu, one.outputs)?;
+    let mut sys = System::of_one(fmu, one.experiment, parameters, origins, record)?;
+    let started = cosim::start(&mut sys)?;
+    let fmu = &started.system().fmus[0];
+    let inputs = one.input.map(|p| read_inputs(p, fmu)).transpose()?;
+    let mut inputs = inputs.map(|i| if one.hold_inputs { i.held() } else { i });
+    let prefix = format!("{}.", fmu.name);
+    let names = started.columns().into_iter().map(|c| c.strip_prefix(&prefix).map_or(c.clone(), str::to_string));
+    let columns = Columns { names: names.collect(), kinds: started.kinds() };
+    let mut recorder = open(&columns)?;
+    let stimulus = inputs.as_mut().map(|i| i as &mut dyn cosim::Stimulus);
+    let ended = started.run_with(&mut recorder, None, stimulus);
+    Ok((recorder, columns, ended))
 }
 
-/// How a simulation ended.
-pub struct Simulated {
-    pub rows: usize,
-    pub t_end: f64,
-    /// The FMU ended the simulation at this time.
-    pub ended_by_fmu: Option<f64>,
-}
+/// The `--set` values as the engine's parameters, each with where it was
+/// given (structural parameters are set in configuration mode, first).
+/// Parameters with their values, and where each was given.
+type Given = (Vec<(Port, Value)>, Vec<String>);
 
-/// Run `fmu` from `e.start` to `e.stop` at `e.step`, inputs from `inputs`,
-/// each row to `recorder`. An FMU's fault is an error (the rows before it
-/// recorded).
-pub fn simulate(
-    fmu: &mut Fmu,
-    e: Experiment,
-    inputs: Option<&Inputs>,
-    recorder: &mut dyn Recorder,
-) -> Result<Simulated> {
-    let mut outputs = Outputs::of(fmu);
-    let n = ((e.stop - e.start) / e.step).round() as usize;
-    let clock = cosim::Clock::new(e.start, e.step);
-    let (mut row, mut cells) = (Vec::new(), Vec::new());
-    let apply = |fmu: &mut Fmu, t: f64| inputs.map_or(Ok(()), |i| i.apply(fmu, t));
-    // As fmpy and fmi-sim sample: the row of t_k is read after the step
-    // that ends at t_k and before the inputs of t_k are set (at t = 0:
-    // after they are), so an output that depends directly on an input
-    // shows the input of the step just taken.
-    apply(fmu, e.start)?;
-    let mut ended_by_fmu = None;
-    for k in 0..=n {
-        let t = e.start + k as f64 * e.step;
-        let t_row = ended_by_fmu.unwrap_or_else(|| clock.time(k));
-        outputs.read(fmu, t_row, &mut row, &mut cells)?;
-        recorder.row(&row, &cells)?;
-        if k == n || ended_by_fmu.is_some() {
-            return Ok(Simulated { rows: k + 1, t_end: t_row, ended_by_fmu });
-        }
-        if k > 0 {
-            apply(fmu, t)?;
-        }
-        let stepped = fmu.do_step(t, e.step)?;
-        if stepped.terminated {
-            ended_by_fmu = Some(stepped.last_time.unwrap_or_else(|| clock.time(k + 1)));
-        }
-        if cosim::INTERRUPTED.load(std::sync::atomic::Ordering::Relaxed) {
-            bail!("interrupted (Ctrl-C) at t = {} s", clock.time(k));
-        }
-    }
-    unreachable!("the loop returns at k = n")
-}
-
-/// Set `name=value` pairs of `--set` (before initialization).
-pub fn set_values(fmu: &mut Fmu, sets: &[String]) -> Result<()> {
+fn parameters(fmu: &Fmu, sets: &[String]) -> Result<Given> {
+    let (mut parameters, mut origins) = (Vec::new(), Vec::new());
     for kv in sets {
         let (k, v) = kv.split_once('=').ok_or_else(|| anyhow!("--set `{kv}` is not NAME=VALUE"))?;
-        let var = fmu
-            .var(k)
-            .ok_or_else(|| {
-                let hint = crate::fmu::did_you_mean(k, fmu.vars.iter().map(|v| v.name.as_str()));
-                anyhow!("--set: the FMU has no variable `{k}`{hint}")
-            })?
-            .clone();
-        let value = cosim::fmu::value_from_text(var.ty, Some(var.elements), v)
-            .ok_or_else(|| anyhow!("--set {k}: `{v}` is not a {}", crate::fmu::Var::type_name(&var)))?;
-        fmu.set_value(&var, &value).map_err(|e| anyhow!("--set {kv}: {e}"))?;
+        let var = fmu.var(k).ok_or_else(|| {
+            let hint = crate::fmu::did_you_mean(k, fmu.vars.iter().map(|v| v.name.as_str()));
+            anyhow!("--set: the FMU has no variable `{k}`{hint}")
+        })?;
+        // an array a structural parameter sizes takes any number here,
+        // checked against its size once that is set
+        let elements = (!var.resizable).then_some(var.elements);
+        let value = cosim::fmu::value_from_text(var.ty, elements, v)
+            .ok_or_else(|| anyhow!("--set {k}: `{v}` is not a {}", crate::fmu::Var::type_name(var)))?;
+        parameters.push((Port { fmu: 0, var: var.clone() }, value));
+        origins.push(format!("--set {kv}"));
     }
-    Ok(())
+    Ok((parameters, origins))
 }
 
-/// Load, set, initialize: what `simulate` and `--check-reference` share.
-/// Structural parameters are set in configuration mode, first.
-pub fn prepare(path: &Path, opts: LoadOptions, sets: &[String]) -> Result<Fmu> {
-    let mut fmu = Fmu::load_with(path, "instance", opts)?;
-    let (structural, other): (Vec<String>, Vec<String>) = sets.iter().cloned().partition(|kv| {
-        kv.split_once('=').and_then(|(k, _)| fmu.var(k)).is_some_and(|v| v.causality == Causality::StructuralParameter)
-    });
-    if !structural.is_empty() {
-        fmu.enter_configuration_mode()?;
-        set_values(&mut fmu, &structural)?;
-        fmu.exit_configuration_mode()?;
-        let sizes: std::collections::BTreeMap<u32, u64> = structural
-            .iter()
-            .filter_map(|kv| {
-                let (k, v) = kv.split_once('=')?;
-                Some((fmu.var(k)?.vr, v.trim().parse().ok()?))
-            })
-            .collect();
-        fmu.resize_arrays(&|vr| sizes.get(&vr).copied());
+/// The variables recorded: those of `--output-variable` (any variable but
+/// a Clock, by name), or every output.
+fn recorded(fmu: &Fmu, names: &[String]) -> Result<Vec<Port>> {
+    if names.is_empty() {
+        let outputs = fmu.outputs().filter(|v| v.ty != VarType::Clock);
+        return Ok(outputs.map(|v| Port { fmu: 0, var: v.clone() }).collect());
     }
-    set_values(&mut fmu, &other)?;
-    Ok(fmu)
+    names
+        .iter()
+        .map(|name| {
+            let var = fmu.var(name).ok_or_else(|| {
+                let hint = crate::fmu::did_you_mean(name, fmu.vars.iter().map(|v| v.name.as_str()));
+                anyhow!("--output-variable: the FMU has no variable `{name}`{hint}")
+            })?;
+            if var.ty == VarType::Clock {
+                bail!("--output-variable {name}: a Clock has no value to record");
+            }
+            Ok(Port { fmu: 0, var: var.clone() })
+        })
+        .collect()
 }
 
-pub fn main(args: Args) -> Result<()> {
+fn options(args: &Args) -> Result<LoadOptions> {
     let interface = if args.interface == "model-exchange" { Interface::ModelExchange } else { Interface::CoSimulation };
     let solver = if args.solver == "dopri5" { Solver::Dopri5 } else { Solver::Rk4 };
     let tolerance = match args.tolerance {
@@ -361,7 +398,11 @@ pub fn main(args: Args) -> Result<()> {
         Some(t) => Tolerance { rtol: t, atol: t },
         None => Tolerance::default(),
     };
-    let opts = LoadOptions { interface, solver, tolerance };
+    Ok(LoadOptions { interface, solver, tolerance })
+}
+
+pub fn main(args: Args) -> Result<()> {
+    let opts = options(&args)?;
     if args.check_reference {
         return crate::reference::check(&args.fmu, opts, &args.set, args.check_tolerance);
     }
@@ -372,44 +413,51 @@ pub fn main(args: Args) -> Result<()> {
         }
     }
     let (_, md) = cosim::fmu::open(&args.fmu)?;
-    let e = crate::reference::default_experiment(&md, interface, args.stop_time, args.step, None);
-    check_experiment(e)?;
-    let mut fmu = prepare(&args.fmu, opts, &args.set)?;
-    let inputs = args.input.as_ref().map(|p| read_inputs(p, &fmu)).transpose()?;
-    fmu.setup(e.start, e.stop)?;
-    let ended_at_start = fmu.exit_initialization()?;
-    let outputs = Outputs::of(&fmu);
+    let e = crate::reference::default_experiment(&md, opts.interface, args.stop_time, args.step, None);
+    check_experiment(&e)?;
+    let one = OneFmu {
+        path: &args.fmu,
+        opts,
+        sets: &args.set,
+        outputs: &args.output_variables,
+        experiment: e,
+        input: args.input.as_deref(),
+        hold_inputs: args.hold_inputs,
+    };
     // the rows go to a partial file beside --out, moved into place at the
     // end, also after a fault (with the rows up to it); a refusal before
     // here leaves --out as it was
-    let staged = args.out.as_deref().map(crate::staging::Staged::file).transpose()?;
-    let writer: Box<dyn std::io::Write> = match &staged {
-        Some(s) => Box::new(s.writer()?),
-        None => Box::new(std::io::stdout().lock()),
-    };
+    let mut staged = None;
     let name = args.out.clone().unwrap_or_else(|| PathBuf::from("standard output"));
-    let mut sink = CsvSink::to_writer(&name, writer, &outputs.columns)?.kinds(outputs.kinds.clone());
-    let run_e = if ended_at_start { Experiment { stop: e.start, ..e } } else { e };
-    let simulated = simulate(&mut fmu, run_e, inputs.as_ref(), &mut sink);
-    let flushed = sink.flush();
+    let (sink, columns, ended) = run_one(&one, |c| {
+        let s = args.out.as_deref().map(crate::staging::Staged::file).transpose()?;
+        let writer: Box<dyn std::io::Write> = match &s {
+            Some(s) => Box::new(s.writer()?),
+            None => Box::new(std::io::stdout().lock()),
+        };
+        staged = s;
+        Ok(CsvSink::to_writer(&name, writer, &c.names)?.kinds(c.kinds.clone()))
+    })?;
+    let rows = sink.rows();
     drop(sink);
     if let Some(s) = staged {
         s.commit()?;
     }
-    let simulated = simulated?;
-    flushed?;
-    fmu.terminate();
-    if let Some(t) = simulated.ended_by_fmu.or(ended_at_start.then_some(e.start)) {
-        eprintln!("simulate: the FMU ended the simulation at t = {t} s");
+    let ended = ended?;
+    if let Some(e) = ended.error {
+        return Err(e.into());
+    }
+    if let Some(by) = &ended.ended_by {
+        eprintln!("simulate: the FMU ended the simulation at t = {} s", by.t);
     }
     if let Some(p) = &args.out {
         crate::outln!(
             "wrote {} ({} rows of {} outputs, t = {} to {} s)",
             p.display(),
-            simulated.rows,
-            outputs.columns.len() - 1,
+            rows,
+            columns.names.len() - 1,
             e.start,
-            simulated.t_end
+            ended.t_end
         );
     }
     Ok(())

@@ -177,6 +177,15 @@ impl<'a> Worker<'a> {
         let mut sys = System::load(&c.system)?;
         if let Some(t) = c.stop_time {
             sys.stop_time = t;
+            // the engine's one check of the experiment, with the system's start and step
+            sys.experiment().check().map_err(|fault| {
+                let what = match fault.field {
+                    cosim::Field::Stop => "stop_time",
+                    cosim::Field::Start => "the system's start_time",
+                    cosim::Field::Step => "the system's step",
+                };
+                anyhow!("{}: {what} = {fault} (with stop_time = {t})", c.path.display())
+            })?;
         }
         let targets = resolve(c, &sys)?;
         let base_parameters = sys.parameters.clone();
