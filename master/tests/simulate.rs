@@ -85,7 +85,7 @@ fn a_step_that_is_not_positive_is_refused_before_anything_is_written() {
         (&["--step", "0"], "--step 0 must be > 0"),
         (&["--step", "NaN"], "--step NaN is not a number"),
         (&["--stop-time", "-5"], "--stop-time -5 must be > 0"),
-        (&["--stop-time", "1", "--step", "2"], "--step 2 is longer than --stop-time 1"),
+        (&["--stop-time", "1", "--step", "2"], "--step 2 is longer than the run (0 s to 1 s)"),
     ];
     for (i, (args, expected)) in cases.iter().enumerate() {
         let out = dir.join(format!("out{i}.csv"));
@@ -103,4 +103,130 @@ fn a_step_that_is_not_positive_is_refused_before_anything_is_written() {
         assert!(!out.exists(), "{args:?}: nothing is written for a refused step");
         assert!(r.stdout.is_empty(), "{args:?}");
     }
+}
+
+/// The plant stepped directly with τ_X(t) at each communication point.
+fn plant_with(tau_x: impl Fn(f64) -> f64, steps: usize, h: f64) -> Plant {
+    let mut p = Plant::default();
+    for k in 0..steps {
+        let t = k as f64 * h;
+        p.step(h, &Vector6::new(tau_x(t), 0.0, 0.0, 0.0, 0.0, 0.0), &Vector3::zeros()).unwrap();
+    }
+    p
+}
+
+/// The last row of `simulate --out` with `args`.
+fn last_row(fmu: &std::path::Path, input: &std::path::Path, args: &[&str]) -> (Vec<String>, Vec<f64>) {
+    let dir = tempfile::Builder::new().prefix("gannet-simulate-in-").tempdir().unwrap();
+    let out = dir.path().join("out.csv");
+    let r = std::process::Command::new(env!("CARGO_BIN_EXE_gannet-master"))
+        .args(["simulate", "--stop-time", "2", "--step", "0.1", "--input"])
+        .arg(input)
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .arg(fmu)
+        .output()
+        .unwrap();
+    assert!(r.status.success(), "{args:?}: {}", String::from_utf8_lossy(&r.stderr));
+    let csv = std::fs::read_to_string(&out).unwrap();
+    let header = csv.lines().next().unwrap().split(',').map(str::to_string).collect();
+    let last = csv.lines().last().unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    (header, last)
+}
+
+/// A continuous input is interpolated linearly between rows, a time given
+/// twice is an input event (the later row for the step from it), and
+/// `--hold-inputs` holds each row until the next, as before.
+#[test]
+fn continuous_inputs_are_interpolated_and_held_with_hold_inputs() {
+    let dir = tempfile::Builder::new().prefix("gannet-simulate-ramp-").tempdir().unwrap();
+    let input = dir.path().join("in.csv");
+    // a ramp from 0 to 30 N over 1.5 s, then a jump to 5 N at 1.5 s
+    std::fs::write(&input, "time,tau_X\n0,0\n1.5,30\n1.5,5\n").unwrap();
+    let fmu = common::dist().join("GannetPlant.fmu");
+    let eps = 1e-9;
+    let ramp = |t: f64| if t < 1.5 - eps { 20.0 * t } else { 5.0 };
+    let held = |t: f64| if t < 1.5 - eps { 0.0 } else { 5.0 };
+    for (args, law) in [(&[][..], &ramp as &dyn Fn(f64) -> f64), (&["--hold-inputs"][..], &held)] {
+        let (header, last) = last_row(&fmu, &input, args);
+        let p = plant_with(law, 20, 0.1);
+        for (i, v) in p.eta.iter().chain(p.nu.iter()).enumerate() {
+            let rel = (last[i + 1] - v).abs() / v.abs().max(1e-12);
+            assert!(rel < 1e-12, "{args:?}: {} = {}, the plant directly {v}", header[i + 1], last[i + 1]);
+        }
+    }
+}
+
+/// `--output-variable` records the named variables only, in that order; an
+/// unknown name is refused with the nearest one.
+#[test]
+fn output_variable_records_only_the_named_variables() {
+    let dir = tempfile::Builder::new().prefix("gannet-simulate-outvar-").tempdir().unwrap();
+    let input = dir.path().join("in.csv");
+    std::fs::write(&input, "time,tau_X\n0,10\n").unwrap();
+    let fmu = common::dist().join("GannetPlant.fmu");
+    let (header, last) = last_row(&fmu, &input, &["--output-variable", "u", "--output-variable", "x"]);
+    assert_eq!(header, ["time", "u", "x"]);
+    let p = plant_with(|_| 10.0, 20, 0.1);
+    assert_eq!((last[1], last[2]), (p.nu[0], p.eta[0]));
+    let r = std::process::Command::new(env!("CARGO_BIN_EXE_gannet-master"))
+        .args(["simulate", "--output-variable", "uu"])
+        .arg(&fmu)
+        .output()
+        .unwrap();
+    let e = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{e}");
+    assert!(e.contains("--output-variable: the FMU has no variable `uu`") && e.contains("`u`"), "{e}");
+    assert!(r.stdout.is_empty(), "nothing written for a refused name");
+}
+
+/// The Reference FMUs' Feedthrough (FMI 3.0), whose outputs are its
+/// inputs: each row shows the inputs set for the step that ended there.
+/// The continuous input is interpolated, the discrete ones held, and a
+/// time given twice is an input event: at the start the first row before
+/// it, the later row for the step from it (fmusim's t⁺; fmpy holds the
+/// first row over the first step instead, its one difference here).
+#[test]
+fn inputs_reach_the_reference_feedthrough_interpolated_held_and_with_their_events() {
+    let dir = std::env::var_os("GANNET_REFERENCE_FMUS").map(std::path::PathBuf::from).unwrap_or_else(|| {
+        std::path::PathBuf::from(std::env::var_os("HOME").unwrap()).join(".cache/gannet-mrac-fmu/reference-fmus")
+    });
+    let fmu = dir.join("fmi3/Feedthrough.fmu");
+    assert!(fmu.exists(), "{}: no Reference FMUs; `bash scripts/setup.sh test` builds them", fmu.display());
+    let tmp = tempfile::Builder::new().prefix("gannet-simulate-ft-").tempdir().unwrap();
+    let input = tmp.path().join("in.csv");
+    std::fs::write(
+        &input,
+        "time,Float64_continuous_input,Float64_discrete_input,Int32_input\n0,0,0,1\n0,5,5,2\n1,10,10,2\n1,10,10,3\n2,20,20,3\n",
+    )
+    .unwrap();
+    let run = |extra: &[&str]| {
+        let r = std::process::Command::new(env!("CARGO_BIN_EXE_gannet-master"))
+            .args(["simulate", "--stop-time", "1.5", "--step", "0.25", "--input"])
+            .arg(&input)
+            .args(["--output-variable", "Float64_continuous_output", "--output-variable", "Float64_discrete_output"])
+            .args(["--output-variable", "Int32_output"])
+            .args(extra)
+            .arg(&fmu)
+            .output()
+            .unwrap();
+        assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+        String::from_utf8(r.stdout).unwrap()
+    };
+    let header = "time,Float64_continuous_output,Float64_discrete_output,Int32_output\n";
+    assert_eq!(
+        run(&[]),
+        format!(
+            "{header}0.0,0.0,0.0,1\n0.25,5.0,5.0,2\n0.5,6.25,5.0,2\n0.75,7.5,5.0,2\n1.0,8.75,5.0,2\n1.25,10.0,10.0,3\n\
+             1.5,12.5,10.0,3\n"
+        )
+    );
+    assert_eq!(
+        run(&["--hold-inputs"]),
+        format!(
+            "{header}0.0,5.0,5.0,2\n0.25,5.0,5.0,2\n0.5,5.0,5.0,2\n0.75,5.0,5.0,2\n1.0,5.0,5.0,2\n1.25,10.0,10.0,3\n\
+             1.5,10.0,10.0,3\n"
+        )
+    );
 }
