@@ -171,13 +171,16 @@ fn output_variable_records_only_the_named_variables() {
     let p = plant_with(|_| 10.0, 20, 0.1);
     assert_eq!((last[1], last[2]), (p.nu[0], p.eta[0]));
     let r = std::process::Command::new(env!("CARGO_BIN_EXE_gannet-master"))
-        .args(["simulate", "--output-variable", "uu"])
+        .args(["simulate", "--output-variable", "w_minus_b"])
         .arg(&fmu)
         .output()
         .unwrap();
     let e = String::from_utf8_lossy(&r.stderr);
     assert_eq!(r.status.code(), Some(1), "{e}");
-    assert!(e.contains("--output-variable: the FMU has no variable `uu`") && e.contains("`u`"), "{e}");
+    assert!(
+        e.contains("--output-variable: the FMU has no variable `w_minus_b`") && e.contains("did you mean `W_minus_B`"),
+        "{e}"
+    );
     assert!(r.stdout.is_empty(), "nothing written for a refused name");
 }
 
