@@ -6,7 +6,8 @@
 //! * [`report`]: the row of a run, `summary.json`, plots;
 //! * [`estimation`]: the estimates' relative errors per combination of levels, a figure;
 //! * [`table`]: `runs.csv`, written as runs complete and read back by
-//!   `--resume`, and the folder's fingerprint.
+//!   `--resume`, and the folder's fingerprint;
+//! * `progress`: the progress lines where stderr is no terminal.
 //!
 //! Each worker thread loads its own FMU instances once (instances are not
 //! `Send`) and resets them between runs; runs are handed out one at a time,
@@ -15,6 +16,7 @@
 
 pub mod draw;
 pub mod estimation;
+mod progress;
 pub mod report;
 pub mod spec;
 pub mod table;
@@ -24,6 +26,7 @@ use crate::system::{Port, System};
 use anyhow::{anyhow, bail, Context, Result};
 use cosim::INTERRUPTED;
 use draw::{Draw, Setting};
+use progress::ProgressLines;
 use report::Row;
 use spec::Campaign;
 use std::collections::HashMap;
@@ -47,9 +50,12 @@ pub struct Args {
     /// How many runs from --first [default: all the rest]
     #[arg(long)]
     count: Option<usize>,
-    /// Do not write the SVG plots
+    /// Do not write the plots (SVG and PNG)
     #[arg(long)]
     no_plots: bool,
+    /// Draw the plots without their titles, for a paper's own captions
+    #[arg(long)]
+    no_titles: bool,
     /// Print the number of runs (draws x level combinations) and exit
     #[arg(long)]
     print_runs: bool,
@@ -184,7 +190,9 @@ impl<'a> Worker<'a> {
         Ok(Worker { campaign: c, sys, base_parameters, base_events, targets, fresh: true })
     }
 
-    fn run(&mut self, d: &Draw) -> Result<Row> {
+    /// Run `d`; `None` for a run that Ctrl-C cut short, which is no result:
+    /// it is never a row, and `--resume` runs it again.
+    fn run(&mut self, d: &Draw) -> Result<Option<Row>> {
         if !self.fresh {
             let mut reset = Ok(());
             for f in &mut self.sys.fmus {
@@ -228,7 +236,7 @@ impl<'a> Worker<'a> {
                     let (start, stop) = (self.sys.start_time, self.sys.stop_time);
                     if !(value >= start && value < stop) {
                         let e = format!("{t} = {value} s is not within the run [{start}, {stop}) s");
-                        return Ok(Row::failed(d.run, d.draw, d.numbers.clone(), e));
+                        return Ok(Some(Row::failed(d.run, d.draw, d.numbers.clone(), e)));
                     }
                     let e = events.iter_mut().find(|e| e.index == *i).expect("checked by resolve");
                     e.time = value;
@@ -239,7 +247,13 @@ impl<'a> Worker<'a> {
         self.sys.parameters = params;
         self.sys.events = events;
         let label = self.campaign.path.display().to_string();
-        Ok(match cosim::run(&mut self.sys, None, None) {
+        let ran = cosim::run(&mut self.sys, None, None);
+        // after Ctrl-C, a run that did not end cleanly may have ended because
+        // of it; a deterministic failure comes back when --resume runs it again
+        if INTERRUPTED.load(Ordering::Relaxed) && !matches!(&ran, Ok(o) if o.error.is_none()) {
+            return Ok(None);
+        }
+        Ok(Some(match ran {
             Ok(outcome) => Row::from_summary(
                 d.run,
                 d.draw,
@@ -247,7 +261,7 @@ impl<'a> Worker<'a> {
                 &crate::summary::summarize_as(&label, &outcome, false),
             ),
             Err(e) => Row::failed(d.run, d.draw, d.numbers.clone(), format!("{e:#}")),
-        })
+        }))
     }
 }
 
@@ -297,7 +311,11 @@ pub fn execute_each(
                     if r >= end {
                         return;
                     }
-                    let row = worker.run(&draw::draw(c, r));
+                    let row = match worker.run(&draw::draw(c, r)) {
+                        Ok(Some(row)) => Ok(row),
+                        Ok(None) => return, // cut short by Ctrl-C
+                        Err(e) => Err(e),
+                    };
                     let stop = row.is_err();
                     if tx.send(row).is_err() || stop {
                         return;
@@ -320,7 +338,7 @@ pub fn execute_each(
         Ok(())
     })?;
     if INTERRUPTED.load(Ordering::Relaxed) && rows.len() < n {
-        bail!("interrupted (Ctrl-C) after {} of {n} runs", rows.len());
+        bail!("interrupted (Ctrl-C)");
     }
     rows.sort_by_key(|r| r.run);
     Ok(rows)
@@ -336,54 +354,6 @@ fn remove_results(out: &Path) -> Result<()> {
         }
     }
     Ok(())
-}
-
-/// A campaign's progress on stderr when stderr is no terminal: a line at
-/// most every [`ProgressLines::EVERY`] and one at the end.
-struct ProgressLines {
-    total: usize,
-    done: usize,
-    start: std::time::Instant,
-    last: std::time::Instant,
-}
-
-impl ProgressLines {
-    const EVERY: std::time::Duration = std::time::Duration::from_secs(5);
-
-    fn new(total: usize) -> Self {
-        let now = std::time::Instant::now();
-        ProgressLines { total, done: 0, start: now, last: now }
-    }
-
-    fn one_more(&mut self) {
-        self.done += 1;
-        if self.last.elapsed() >= Self::EVERY && self.done < self.total {
-            self.last = std::time::Instant::now();
-            let elapsed = self.start.elapsed().as_secs_f64();
-            let left = elapsed / self.done as f64 * (self.total - self.done) as f64;
-            eprintln!(
-                "campaign: {}/{} runs, {} elapsed, about {} left",
-                self.done,
-                self.total,
-                duration(elapsed),
-                duration(left)
-            );
-        }
-    }
-
-    fn finish(&self) {
-        eprintln!("campaign: {}/{} runs in {}", self.done, self.total, duration(self.start.elapsed().as_secs_f64()));
-    }
-}
-
-/// `12.3 s`, `4 min 05 s`, `1 h 02 min`.
-fn duration(secs: f64) -> String {
-    let s = secs.round() as u64;
-    match s {
-        _ if secs < 60.0 => format!("{secs:.1} s"),
-        _ if s < 3600 => format!("{} min {:02} s", s / 60, s % 60),
-        _ => format!("{} h {:02} min", s / 3600, s % 3600 / 60),
-    }
 }
 
 /// Indices in the drawn numbers of the levels.
@@ -448,15 +418,28 @@ pub fn run_to(c: &Campaign, out: &Path, runs: Range<usize>, options: RunOptions)
     });
     let mut lines = (progress && !terminal).then(|| ProgressLines::new(todo.len()));
     if !todo.is_empty() {
-        let done = rows.len();
-        let new = execute_each(c, todo, workers, bar.as_ref(), &mut |row| {
+        let ran = execute_each(c, todo, workers, bar.as_ref(), &mut |row| {
             if let Some(l) = &mut lines {
                 l.one_more();
             }
             writer.push(row.clone())
-        })
-        .with_context(|| format!("{} of the campaign's rows are in {}", done, csv.display()))?;
-        rows.extend(new);
+        });
+        match ran {
+            Ok(new) => rows.extend(new),
+            Err(e) => {
+                if let Some(b) = &bar {
+                    b.finish_and_clear();
+                }
+                // the rows on disk: those written in run order (a run done
+                // while an earlier one was cut short is not among them)
+                let (on_disk, n) = (writer.next() - runs.start, runs.len());
+                let rows_in = format!("{on_disk} of the {n} rows are in {}", csv.display());
+                if INTERRUPTED.load(Ordering::Relaxed) {
+                    bail!("interrupted (Ctrl-C): {rows_in}; --resume runs the other {}", n - on_disk);
+                }
+                return Err(e.context(rows_in));
+            }
+        }
     }
     drop(writer);
     if let Some(b) = &bar {
@@ -565,6 +548,7 @@ pub fn main(args: Args) -> Result<()> {
     let workers = args.workers.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
     let stem = args.campaign.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "campaign".into());
     let out = args.out.unwrap_or_else(|| PathBuf::from("results/campaigns").join(stem));
+    crate::plots::style::set_titles(!args.no_titles);
     let start = std::time::Instant::now();
     let options = RunOptions { workers, plots: !args.no_plots, progress: true, resume: args.resume };
     let w = run_to(&c, &out, runs.clone(), options)?;

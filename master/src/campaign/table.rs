@@ -192,6 +192,11 @@ impl Writer {
             .with_context(|| format!("{}: cannot write", path.display()))
     }
 
+    /// The next run to write: every run before it is in the file.
+    pub fn next(&self) -> usize {
+        self.next
+    }
+
     /// Take a finished run; write it and every waiting run that follows.
     pub fn push(&mut self, row: Row) -> Result<()> {
         self.waiting.insert(row.run, row);
