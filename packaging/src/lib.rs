@@ -106,13 +106,73 @@ pub struct Options {
     /// The platform folders to fill (`binaries/<folder>/`); the host's
     /// (`linux64`, `x86_64-linux`) are always built.
     pub platforms: Vec<&'static str>,
+    /// The folder of the [`MISSIONS`] to ship (the workspace's `missions/`).
+    pub missions: PathBuf,
 }
 
 impl Default for Options {
     /// The portable build of every platform.
     fn default() -> Self {
-        Options { build: Build::Portable, merge: None, platforms: platforms::all() }
+        Options {
+            build: Build::Portable,
+            merge: None,
+            platforms: platforms::all(),
+            missions: workspace_root().join("missions"),
+        }
     }
+}
+
+/// The system files of `missions/` that the project ships, each copied into
+/// `dist/` beside the FMUs: this list, and nothing else. Any other file there
+/// (a user's copy of a mission, whose paths are relative to `missions/`) is
+/// neither read nor shipped.
+pub const MISSIONS: [&str; 12] = [
+    "current-step.toml",
+    "estimation-matched.toml",
+    "estimation-sensors.toml",
+    "estimation.toml",
+    "identification.toml",
+    "paper-fmi3.toml",
+    "paper-me.toml",
+    "paper-thrusters.toml",
+    "paper.toml",
+    "sensors.toml",
+    "thruster-failure-any.toml",
+    "thruster-failure.toml",
+];
+
+/// The missions of [`MISSIONS`] written for other masters: (system file,
+/// SSP, OSP structure) in `dist/`.
+pub const MISSION_FILES: [(&str, &str, &str); 3] = [
+    ("paper.toml", "PaperMission.ssp", "OspSystemStructure.xml"),
+    ("paper-thrusters.toml", "PaperThrustersMission.ssp", "OspSystemStructure-thrusters.xml"),
+    ("sensors.toml", "SensorsMission.ssp", "OspSystemStructure-sensors.xml"),
+];
+
+/// The missions of [`MISSIONS`] whose events become OSP scenarios:
+/// (system file, `dist/scenarios/<name>.json`).
+pub const SCENARIOS: [(&str, &str); 2] =
+    [("current-step.toml", "current_step"), ("thruster-failure.toml", "thruster_failure")];
+
+/// Read every system file packaging ships from `missions` with the
+/// engine's rules, against the variables of the FMUs packaging builds, and
+/// write (in memory) the SSP, OSP and scenario files made of them: what
+/// would fail after the build fails here, before it, naming the file, line
+/// and column.
+pub fn check_missions(missions: &Path) -> Result<(), Error> {
+    let targets = targets();
+    for name in MISSIONS {
+        read_mission(&targets, &missions.join(name))?;
+    }
+    for (name, _, _) in MISSION_FILES {
+        let mission = read_mission(&targets, &missions.join(name))?;
+        systems::ssp::ssd(&mission)?;
+        systems::osp::system_structure(&mission)?;
+    }
+    for (name, _) in SCENARIOS {
+        systems::scenario::json(&read_mission(&targets, &missions.join(name))?)?;
+    }
+    Ok(())
 }
 
 /// The host master's name in `dist/`.
@@ -133,6 +193,9 @@ struct Entry<'a> {
 /// then pack each FMU into `out`, with the masters and the system files
 /// beside them.
 pub fn build_all(out: &Path, options: &Options) -> Result<Vec<Written>, Error> {
+    // the system files first: a broken one stops packaging in a second, not
+    // after the build of every platform
+    check_missions(&options.missions)?;
     let models: Vec<(&'static str, &'static str)> = targets().iter().map(|t| (t.package, t.model_identifier)).collect();
     let built = platforms::build_every(options.build, &options.platforms, &models, &workspace_root(), &target_dir())?;
     pack_all(&built, out, options)
@@ -168,8 +231,8 @@ pub fn pack_all(built: &platforms::Built, out: &Path, options: &Options) -> Resu
         }
     }
     let mut written = copy_masters(built, out, options.build)?;
-    let missions = workspace_root().join("missions");
-    written.extend(dist_system_files(&missions, out)?);
+    let missions = &options.missions;
+    written.extend(dist_system_files(missions, out)?);
     // each archive again, with the reference results of its first version
     let refs = references::compute(&targets, out)?;
     for (t, bins, standard) in &archives {
@@ -181,24 +244,11 @@ pub fn pack_all(built: &platforms::Built, out: &Path, options: &Options) -> Resu
     for (mission, ssp, osp) in MISSION_FILES {
         written.extend(mission_files(&targets, &missions.join(mission), out, ssp, osp)?);
     }
-    written.extend(scenario_files(
-        &targets,
-        &[
-            (&missions.join("current-step.toml"), "current_step"),
-            (&missions.join("thruster-failure.toml"), "thruster_failure"),
-        ],
-        out,
-    )?);
+    let scenarios: Vec<(PathBuf, &str)> = SCENARIOS.iter().map(|(m, name)| (missions.join(m), *name)).collect();
+    let scenarios: Vec<(&Path, &str)> = scenarios.iter().map(|(p, name)| (p.as_path(), *name)).collect();
+    written.extend(scenario_files(&targets, &scenarios, out)?);
     Ok(written)
 }
-
-/// The missions written for other masters: (system file, SSP, OSP
-/// structure) in `dist/`.
-const MISSION_FILES: [(&str, &str, &str); 3] = [
-    ("paper.toml", "PaperMission.ssp", "OspSystemStructure.xml"),
-    ("paper-thrusters.toml", "PaperThrustersMission.ssp", "OspSystemStructure-thrusters.xml"),
-    ("sensors.toml", "SensorsMission.ssp", "OspSystemStructure-sensors.xml"),
-];
 
 /// One of our host binaries: its model, its bytes, what its headers say.
 type Local = (&'static str, Vec<u8>, binaries::Binary);
@@ -299,29 +349,29 @@ fn copy_masters(built: &platforms::Built, out: &Path, build: Build) -> Result<Ve
     Ok(written)
 }
 
-/// The system files of `missions/` whose FMUs are all in `out`, rewritten
-/// to sit beside them (`fmu = "GannetPlant.fmu"`), for `out/gannet-master run`.
+/// The system files of [`MISSIONS`] in `missions`, rewritten to sit beside
+/// their FMUs in `out` (`fmu = "GannetPlant.fmu"`), for `out/gannet-master
+/// run`; an FMU missing from `out` is an error. No other file of `missions`
+/// is read.
 pub fn dist_system_files(missions: &Path, out: &Path) -> Result<Vec<Written>, Error> {
-    let mut files: Vec<PathBuf> = fs::read_dir(missions)
-        .map_err(io(missions, "cannot read"))?
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
-        .collect();
-    files.sort();
     let mut written = Vec::new();
-    for file in files {
+    for name in MISSIONS {
+        let file = missions.join(name);
         let (system, text) = system_format::SystemFile::read(&file)?;
         let beside = |fmu: &str| Path::new(fmu).file_name().map(|f| f.to_string_lossy().into_owned());
-        if !system.instances.values().all(|i| beside(i.fmu.get_ref()).is_some_and(|n| out.join(n).exists())) {
-            continue;
+        for fmu in system.instances.values().filter_map(|i| beside(i.fmu.get_ref())) {
+            let packed = out.join(&fmu);
+            if !packed.is_file() {
+                let missing = std::io::Error::new(std::io::ErrorKind::NotFound, format!("{name} runs it"));
+                return Err(io(&packed, "not packed")(missing));
+            }
         }
-        let name = file.file_name().expect("a file").to_string_lossy().into_owned();
         let body = system.with_fmu_paths(&text, beside);
         let header = format!(
             "# Written by packaging from missions/{name}, with the FMU paths relative\n\
              # to this folder: `./gannet-master run {name}` runs it here.\n\n"
         );
-        let to = out.join(&name);
+        let to = out.join(name);
         fs::write(&to, format!("{header}{body}")).map_err(io(&to, "cannot write"))?;
         written.push(Written { path: to, bytes: (header.len() + body.len()) as u64, entries: Vec::new() });
     }
@@ -369,11 +419,13 @@ pub fn scenario_files(targets: &[FmuTarget], missions: &[(&Path, &str)], out: &P
     Ok(written)
 }
 
+/// A system file resolved against our FMUs' variables (each model's FMI 2.0
+/// or FMI 3.0 archive: the same variables).
 fn read_mission(targets: &[FmuTarget], system: &Path) -> Result<systems::Mission, Error> {
     systems::read_mission(system, |file| {
         targets
             .iter()
-            .find(|t| format!("{}.fmu", t.model_identifier) == file)
+            .find(|t| [Standard::Fmi2, Standard::Fmi3].iter().any(|s| s.file_name(t.model_identifier) == file))
             .map(|t| systems::FmuInterface { ports: (t.ports)(), groups: t.groups })
     })
 }
