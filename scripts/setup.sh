@@ -91,19 +91,21 @@ if at_least test && ! { cargo fmt --version && cargo clippy --version; } >/dev/n
   say "installing rustfmt and clippy (rustup component add, usually under 1 min)"
   rustup component add rustfmt clippy
 fi
-install_crate() {  # name version minutes
+install_crate() {  # name version minutes command-that-prints-its-version...
+  local name=$1 version=$2 minutes=$3 have
+  shift 3
   # fmi-sim prints its version to stderr and exits 1: read both, any status
-  local have
-  have=$("$1" --version 2>&1 || true)
-  if ! grep -q "$2" <<<"$have"; then
-    say "installing $1 $2 from crates.io (cargo install, usually $3 min)"
-    cargo install "$1" --version "$2" --locked --quiet
+  have=$("$@" 2>&1 || true)
+  if ! grep -qF "$name $version" <<<"$have"; then
+    say "installing $name $version from crates.io (cargo install, usually $minutes min)"
+    cargo install "$name" --version "$version" --locked --quiet
   fi
 }
 if at_least test; then
-  install_crate fmi-sim 0.7.0 5-9
-  # mutation testing of the model crates (scripts/mutants.sh)
-  install_crate cargo-mutants 27.1.0 3
+  install_crate fmi-sim 0.7.0 5-9 fmi-sim --version
+  # mutation testing of the model crates (scripts/mutants.sh); it answers
+  # --version as `cargo mutants` only (`cargo-mutants --version` is refused)
+  install_crate cargo-mutants 27.1.0 3 cargo mutants --version
   # fmi-sim for Windows, a third-party importer for the tests under Wine:
   # built like packaging builds the Windows target (packaging/src/build.rs),
   # std from source by Debian's Rust, linked by MinGW-w64; unoptimized
