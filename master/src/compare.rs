@@ -39,6 +39,9 @@ pub struct Args {
     /// Do not write the figure
     #[arg(long)]
     no_plots: bool,
+    /// Draw the figure without its title, for a paper's own caption
+    #[arg(long)]
+    no_titles: bool,
 }
 
 /// One law's run, as `comparison.json` holds it.
@@ -127,6 +130,7 @@ pub fn main(args: Args) -> Result<()> {
     let mut written = vec![out.join("comparison.json")];
     let mut drawn = Ok(());
     if !args.no_plots {
+        crate::plots::style::set_titles(!args.no_titles);
         let laws: Vec<&str> = args.laws.iter().map(String::as_str).collect();
         let outcomes: Vec<&cosim::Outcome> = traces.iter().collect();
         let p = staged.path().join("estimation_error_by_law.svg");

@@ -9,6 +9,8 @@ use std::process::ExitCode;
 #[command(
     name = "gannet-master",
     version,
+    // our own `help`, which takes --help as every subcommand does
+    disable_help_subcommand = true,
     about = "Co-simulation master for FMI 2.0 and 3.0 FMUs (Co-Simulation, and Model Exchange with its own solver)"
 )]
 struct Cli {
@@ -31,6 +33,9 @@ enum Command {
         /// Do not write the figures (SVG and PNG)
         #[arg(long)]
         no_plots: bool,
+        /// Draw the figures without their "Fig. N" titles, for a paper's own captions
+        #[arg(long)]
+        no_titles: bool,
         /// Set a parameter or input before the run, in place of the file's
         /// value, with the file's checks (repeatable), e.g. --set plant.m_x=60
         /// or --set "autopilot.waypoints=0,0,5; 20,0,5"
@@ -58,6 +63,12 @@ enum Command {
     /// Run one mission once per adaptation law: a table and the figure of
     /// each estimate's relative error, every law on it
     Compare(master::compare::Args),
+    /// Print this message or the help of the given subcommand (`help run`
+    /// is `run --help`)
+    Help {
+        /// The subcommand, e.g. run
+        command: Vec<String>,
+    },
 }
 
 fn main() -> ExitCode {
@@ -72,7 +83,14 @@ fn main() -> ExitCode {
         }
     });
     let result = match cli.command {
-        Command::Run { system, out, no_plots, sets, stop_time, step, record_every } => {
+        Command::Help { command } => {
+            // `help run` is `run --help`: clap prints it and exits 0 (2 for
+            // a subcommand that does not exist)
+            let args = ["gannet-master".to_string()].into_iter().chain(command).chain(["--help".to_string()]);
+            Cli::try_parse_from(args).map(|_| ()).map_err(|e| e.exit())
+        }
+        Command::Run { system, out, no_plots, no_titles, sets, stop_time, step, record_every } => {
+            master::plots::style::set_titles(!no_titles);
             let stem = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
             let out = out.unwrap_or_else(|| PathBuf::from("results").join(stem));
             let progress = std::io::stdout().is_terminal();

@@ -265,7 +265,14 @@ impl Summary {
             }
         }
         let times: Vec<String> = self.waypoint_times.iter().map(|(i, t)| format!("{i}@{t:.2}s")).collect();
-        let _ = writeln!(s, "way-points reached: {} [{}]", self.waypoints_reached, times.join(", "));
+        // the list's first way-point is where the vehicle starts: way-point
+        // 0, never "reached"; a list of 9 is done with 8 reached
+        let _ = writeln!(
+            s,
+            "way-points reached: {} after the start (way-point 0) [{}]",
+            self.waypoints_reached,
+            times.join(", ")
+        );
         if let Some(e) = self.tracking_error {
             let _ = writeln!(s, "tracking error |p - p_d|: rms {:.4} m, max {:.4} m", e.rms, e.max);
         }

@@ -231,3 +231,82 @@ fn bench_prints_every_measurement() {
     }
     assert!(text.contains("campaign ") && text.contains("(6 runs)"), "{text}");
 }
+
+#[test]
+fn help_is_a_subcommand_that_takes_help_itself() {
+    let r = master(&["help", "--help"]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(String::from_utf8_lossy(&r.stdout).contains("Usage: gannet-master help"), "{r:?}");
+    for (asked, same_as) in [(&["help", "run"][..], &["run", "--help"][..]), (&["help"], &["--help"])] {
+        let (a, b) = (master(asked), master(same_as));
+        assert!(a.status.success() && b.status.success(), "{asked:?}: {a:?}");
+        assert_eq!(a.stdout, b.stdout, "`{}` prints what `{}` prints", asked.join(" "), same_as.join(" "));
+    }
+    let r = master(&["help", "nope"]);
+    assert_eq!(r.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&r.stderr).contains("unrecognized subcommand 'nope'"), "{r:?}");
+    let r = master(&["campaign", "--help"]);
+    let text = String::from_utf8_lossy(&r.stdout).into_owned();
+    let line = text.lines().find(|l| l.contains("--no-plots")).unwrap();
+    assert!(line.contains("SVG and PNG"), "campaign writes both: {line}");
+}
+
+/// The titles (the 16 px text plotters draws above a figure) of every SVG
+/// in `dir`, and every other text, by file.
+fn svg_texts(dir: &Path) -> Vec<(String, Vec<String>, Vec<String>)> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "svg"))
+        .collect();
+    files.sort();
+    let mut all = Vec::new();
+    for f in files {
+        let svg = std::fs::read_to_string(&f).unwrap();
+        let (mut titles, mut others) = (Vec::new(), Vec::new());
+        for part in svg.split("<text").skip(1) {
+            let (head, rest) = part.split_once('>').unwrap();
+            let text = rest.split("</text>").next().unwrap().to_string();
+            if head.contains(r#"font-size="64""#) {
+                titles.push(text)
+            } else {
+                others.push(text)
+            }
+        }
+        all.push((f.file_name().unwrap().to_string_lossy().into_owned(), titles, others));
+    }
+    all
+}
+
+/// Each figure has one title, and `--no-titles` draws the same figure
+/// without it: every other text the same.
+fn check_titles(command: &[&str], out: &Path, first_title: &str) {
+    let (with, without) = (out.join("with"), out.join("without"));
+    for (dir, extra) in [(&with, &[][..]), (&without, &["--no-titles"])] {
+        let args = [command, &["--out", dir.to_str().unwrap()], extra].concat();
+        let r = master(&args);
+        assert!(r.status.success(), "{args:?}: {}", String::from_utf8_lossy(&r.stderr));
+    }
+    let (a, b) = (svg_texts(&with), svg_texts(&without));
+    assert!(!a.is_empty() && a.len() == b.len(), "{command:?}: {} and {} figures", a.len(), b.len());
+    assert!(a[0].1[0].starts_with(first_title), "{command:?}: {:?}", a[0].1);
+    for ((name, titles, others), (_, no_titles, same)) in a.iter().zip(&b) {
+        assert_eq!(titles.len(), 1, "{name}: {titles:?}");
+        assert!(no_titles.is_empty(), "{name} with --no-titles: {no_titles:?}");
+        assert_eq!(others, same, "{name}: --no-titles changes only the title");
+    }
+}
+
+#[test]
+fn no_titles_draws_every_figure_without_its_title() {
+    let out = scratch("titles");
+    let paper = paper_path();
+    check_titles(&["run", "--stop-time", "8", paper.to_str().unwrap()], &out.join("run"), "Fig. 5:");
+    let (system, dir) = common::system_file("titles", &common::paper());
+    let campaign = dir.join("campaign.toml");
+    let body = "draws = 2\nseed = 1\nstop_time = 5.0\n\n[[vary]]\ntarget = \"plant.m_x\"\nuniform = [40.0, 60.0]\n";
+    std::fs::write(&campaign, format!("[campaign]\nsystem = \"system.toml\"\n{body}")).unwrap();
+    check_titles(&["campaign", campaign.to_str().unwrap()], &out.join("campaign"), "");
+    let s = system.to_str().unwrap();
+    check_titles(&["compare", s, "--laws", "gradient,composite", "--stop-time", "5"], &out.join("compare"), "");
+}

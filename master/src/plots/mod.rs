@@ -24,7 +24,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::{Path, PathBuf};
 pub use style::png;
-use style::{canvas, e, finish, font, legend, px, solid, thin, Entry, DEPTH, EVENT, MARK, REFERENCE, VEHICLE};
+use style::{canvas, e, finish, font, legend, px, solid, thin, titled, Entry, DEPTH, EVENT, MARK, REFERENCE, VEHICLE};
 
 /// At most this many points per curve (the files stay small).
 const MAX_POINTS: usize = 4000;
@@ -135,10 +135,7 @@ fn path_3d(path: &Path, t: &Trace) -> Result<()> {
     {
         let root = SVGBackend::with_string(&mut svg, (px(size.0), px(size.1))).into_drawing_area();
         root.fill(&WHITE).map_err(e)?;
-        let root = root
-            .margin(px(10), px(4), px(4), px(4))
-            .titled("Fig. 5: the vehicle's path against the reference, in 3-D (NED)", font(16))
-            .map_err(e)?;
+        let root = titled(&root, "Fig. 5: the vehicle's path against the reference, in 3-D (NED)")?;
         let (top, body) = root.split_vertically(px(28));
         legend(&top, &[Entry::line("vehicle", VEHICLE), Entry::dashed("reference", REFERENCE)])?;
         // east across, north into the page, and up the height −z, whose

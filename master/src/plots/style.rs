@@ -13,6 +13,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Drawing scale: the SVG's coordinates are this many times its shown size.
 pub const S: u32 = 4;
@@ -106,6 +107,28 @@ pub fn legend(area: &DrawingArea<SVGBackend<'_>, Shift>, entries: &[Entry<'_>]) 
     Ok(())
 }
 
+/// Whether figures carry their titles ("Fig. 5: ..."): on unless a command's
+/// `--no-titles` turns them off for the process, for a paper's own captions.
+static TITLES: AtomicBool = AtomicBool::new(true);
+
+/// Draw the figures of this process with their titles, or without.
+pub fn set_titles(on: bool) {
+    TITLES.store(on, Ordering::Relaxed);
+}
+
+/// The figure's area inside its margins, below `title` (none with titles off).
+pub fn titled<'a>(
+    root: &DrawingArea<SVGBackend<'a>, Shift>,
+    title: &str,
+) -> Result<DrawingArea<SVGBackend<'a>, Shift>> {
+    let root = root.margin(px(10), px(4), px(4), px(4));
+    if TITLES.load(Ordering::Relaxed) {
+        root.titled(title, font(16)).map_err(e)
+    } else {
+        Ok(root)
+    }
+}
+
 /// A figure of `size` shown pixels drawn into `svg`: white, titled, its
 /// legend in a strip above; returns the area below it, for the panels.
 pub fn canvas<'a>(
@@ -116,7 +139,7 @@ pub fn canvas<'a>(
 ) -> Result<DrawingArea<SVGBackend<'a>, Shift>> {
     let root = SVGBackend::with_string(svg, (px(size.0), px(size.1))).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let root = root.margin(px(10), px(4), px(4), px(4)).titled(title, font(16)).map_err(e)?;
+    let root = titled(&root, title)?;
     let (top, body) = root.split_vertically(px(28));
     // a legend of one entry says nothing the axis does not
     if entries.len() > 1 {
