@@ -251,9 +251,8 @@ fn help_is_a_subcommand_that_takes_help_itself() {
     assert!(line.contains("SVG and PNG"), "campaign writes both: {line}");
 }
 
-/// The titles (the 16 px text plotters draws above a figure) of every SVG
-/// in `dir`, and every other text, by file.
-fn svg_texts(dir: &Path) -> Vec<(String, Vec<String>, Vec<String>)> {
+/// Every `<text>` of every SVG in `dir`, by file: (font size, text).
+fn svg_texts(dir: &Path) -> Vec<(String, Vec<(f64, String)>)> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -263,24 +262,21 @@ fn svg_texts(dir: &Path) -> Vec<(String, Vec<String>, Vec<String>)> {
     let mut all = Vec::new();
     for f in files {
         let svg = std::fs::read_to_string(&f).unwrap();
-        let (mut titles, mut others) = (Vec::new(), Vec::new());
+        let mut texts = Vec::new();
         for part in svg.split("<text").skip(1) {
             let (head, rest) = part.split_once('>').unwrap();
-            let text = rest.split("</text>").next().unwrap().to_string();
-            if head.contains(r#"font-size="64""#) {
-                titles.push(text)
-            } else {
-                others.push(text)
-            }
+            let size = head.split("font-size=\"").nth(1).and_then(|s| s.split('"').next()).unwrap();
+            texts.push((size.parse().unwrap(), rest.split("</text>").next().unwrap().trim().to_string()));
         }
-        all.push((f.file_name().unwrap().to_string_lossy().into_owned(), titles, others));
+        all.push((f.file_name().unwrap().to_string_lossy().into_owned(), texts));
     }
     all
 }
 
-/// Each figure has one title, and `--no-titles` draws the same figure
-/// without it: every other text the same.
-fn check_titles(command: &[&str], out: &Path, first_title: &str) {
+/// Each figure has one title, its largest text (starting with `prefix`),
+/// and `--no-titles` draws the same figure without it: every other text the
+/// same.
+fn check_titles(command: &[&str], out: &Path, prefix: &str) {
     let (with, without) = (out.join("with"), out.join("without"));
     for (dir, extra) in [(&with, &[][..]), (&without, &["--no-titles"])] {
         let args = [command, &["--out", dir.to_str().unwrap()], extra].concat();
@@ -289,11 +285,12 @@ fn check_titles(command: &[&str], out: &Path, first_title: &str) {
     }
     let (a, b) = (svg_texts(&with), svg_texts(&without));
     assert!(!a.is_empty() && a.len() == b.len(), "{command:?}: {} and {} figures", a.len(), b.len());
-    assert!(a[0].1[0].starts_with(first_title), "{command:?}: {:?}", a[0].1);
-    for ((name, titles, others), (_, no_titles, same)) in a.iter().zip(&b) {
-        assert_eq!(titles.len(), 1, "{name}: {titles:?}");
-        assert!(no_titles.is_empty(), "{name} with --no-titles: {no_titles:?}");
-        assert_eq!(others, same, "{name}: --no-titles changes only the title");
+    for ((name, texts), (_, untitled)) in a.iter().zip(&b) {
+        let largest = texts.iter().map(|t| t.0).fold(0.0, f64::max);
+        let titles: Vec<&(f64, String)> = texts.iter().filter(|t| t.0 == largest).collect();
+        assert!(titles.len() == 1 && titles[0].1.starts_with(prefix), "{name}: {titles:?}");
+        let others: Vec<&(f64, String)> = texts.iter().filter(|t| t.0 != largest).collect();
+        assert_eq!(others, untitled.iter().collect::<Vec<_>>(), "{name}: --no-titles leaves out the title only");
     }
 }
 
@@ -301,7 +298,7 @@ fn check_titles(command: &[&str], out: &Path, first_title: &str) {
 fn no_titles_draws_every_figure_without_its_title() {
     let out = scratch("titles");
     let paper = paper_path();
-    check_titles(&["run", "--stop-time", "8", paper.to_str().unwrap()], &out.join("run"), "Fig. 5:");
+    check_titles(&["run", "--stop-time", "8", paper.to_str().unwrap()], &out.join("run"), "Fig. ");
     let (system, dir) = common::system_file("titles", &common::paper());
     let campaign = dir.join("campaign.toml");
     let body = "draws = 2\nseed = 1\nstop_time = 5.0\n\n[[vary]]\ntarget = \"plant.m_x\"\nuniform = [40.0, 60.0]\n";
