@@ -15,7 +15,8 @@
 #                        (the Windows linker), llvm (llvm-lipo)     1-2 min
 #     test               libxml2-utils, binutils, valgrind, procps,
 #                        debootstrap, wine, qemu-user-static,
-#                        libc6-arm64-cross, libtbb12 (ecos)          1 min
+#                        libc6-arm64-cross, libtbb12 (ecos), cmake,
+#                        libxml2-dev (fmuCheck, fmusim)              1 min
 #   .venv (PyPI)         ziglang (the linker for glibc 2.17, macOS, aarch64),
 #                        cargo-zigbuild 0.24.1 (prebuilt) and fmpy; for the
 #                        tests tests/requirements.txt                <1 / 2 min
@@ -30,6 +31,12 @@
 #                        the Modelica Association's Reference FMUs,
 #                        built with cmake (Debian) from ../shared/reference-fmus,
 #                        or tests/reference-fmus/ where that is missing <1 min
+#   ~/.cache/gannet-mrac-fmu/fmu-checkers
+#                        the field's checkers, fmuCheck (FMU Compliance
+#                        Checker) and fmusim 0.8, built from
+#                        ../shared/fmu-checkers (cmake, cargo; fmusim's
+#                        cargo target kept in target/ beside them); skipped,
+#                        with a message, where that is missing        MEASURED
 # Debian packages need root: run as root, apt-get installs them; otherwise
 # this script stops at once and prints the command to run.
 set -euo pipefail
@@ -54,7 +61,7 @@ debs=(libclang-dev)
 python3 -c 'import ensurepip' 2>/dev/null || debs+=(python3-venv)
 at_least release && debs+=(rustc-web cargo-web rust-web-src gcc-mingw-w64-x86-64 llvm)
 at_least test && debs+=(libxml2-utils binutils valgrind procps debootstrap wine wine64 qemu-user-static
-                        libc6-arm64-cross libtbb12 cmake)
+                        libc6-arm64-cross libtbb12 cmake libxml2-dev)
 missing=()
 for p in "${debs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -136,6 +143,19 @@ if at_least test; then
     fi
     say "building the Reference FMUs from $src into $ref (cmake, usually under 1 min)"
     bash "$src/build.sh" "$ref" >/dev/null
+  fi
+fi
+# --- the field's checkers: fmuCheck and fmusim 0.8 (tests/test_checkers.py) -------
+if at_least test; then
+  chk=${GANNET_CACHE:-$HOME/.cache/gannet-mrac-fmu}/fmu-checkers
+  src=../shared/fmu-checkers
+  if [ ! -x "$chk/fmuCheck.linux64" ] || [ ! -x "$chk/fmusim" ]; then
+    if [ -f "$src/build.sh" ]; then
+      say "building fmuCheck and fmusim 0.8 from $src into $chk (cmake, cargo; usually 6 min)"
+      CARGO_TARGET_DIR="$chk/target" bash "$src/build.sh" "$chk" >/dev/null
+    else
+      say "$src is missing: the field's checkers are not built (tests/test_checkers.py skips them by name)"
+    fi
   fi
 fi
 exit 0

@@ -18,6 +18,10 @@ THRUSTERS_FMU = DIST / "GannetThrusters.fmu"
 # Every model packaging ships (test_validators checks dist/ against it):
 # the suites that run over every FMU take their list from here.
 MODELS = ["GannetPlant", "MracAutopilot", "GannetThrusters", "GannetSensors", "GannetNavigation"]
+# What scripts/setup.sh test builds outside the tree: the Modelica
+# Association's Reference FMUs and the field's checkers (fmuCheck, fmusim)
+CACHE = pathlib.Path(os.environ.get("GANNET_CACHE", pathlib.Path.home() / ".cache" / "gannet-mrac-fmu"))
+REFERENCE = pathlib.Path(os.environ.get("GANNET_REFERENCE_FMUS", CACHE / "reference-fmus"))
 
 
 def require(path: pathlib.Path) -> pathlib.Path:

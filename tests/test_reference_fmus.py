@@ -8,16 +8,12 @@ six archives pass their own reference check."""
 
 import csv
 import math
-import os
-import pathlib
 import subprocess
 
 import pytest
-from conftest import DIST, require
+from conftest import DIST, REFERENCE, require
 from fmpy import read_model_description, simulate_fmu
 
-CACHE = pathlib.Path(os.environ.get("GANNET_CACHE", pathlib.Path.home() / ".cache" / "gannet-mrac-fmu"))
-REFERENCE = pathlib.Path(os.environ.get("GANNET_REFERENCE_FMUS", CACHE / "reference-fmus"))
 CS_MODELS = {
     "fmi2": ["BouncingBall", "Dahlquist", "Feedthrough", "Resource", "Stair", "VanDerPol"],
     "fmi3": ["BouncingBall", "Dahlquist", "Feedthrough", "Resource", "Stair", "StateSpace", "VanDerPol"],
