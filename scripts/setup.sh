@@ -36,7 +36,9 @@
 #                        Checker) and fmusim 0.8, built from
 #                        ../shared/fmu-checkers (cmake, cargo; fmusim's
 #                        cargo target kept in target/ beside them); skipped,
-#                        with a message, where that is missing        MEASURED
+#                        with a message, where that is missing.
+#                        tests/test_checkers.py runs them: under 1 min
+#                        more in pytest                              6-9 min / 0 s
 # Debian packages need root: run as root, apt-get installs them; otherwise
 # this script stops at once and prints the command to run.
 set -euo pipefail
@@ -151,7 +153,7 @@ if at_least test; then
   src=../shared/fmu-checkers
   if [ ! -x "$chk/fmuCheck.linux64" ] || [ ! -x "$chk/fmusim" ]; then
     if [ -f "$src/build.sh" ]; then
-      say "building fmuCheck and fmusim 0.8 from $src into $chk (cmake, cargo; usually 6 min)"
+      say "building fmuCheck and fmusim 0.8 from $src into $chk (cmake, cargo; usually 6-9 min)"
       CARGO_TARGET_DIR="$chk/target" bash "$src/build.sh" "$chk" >/dev/null
     else
       say "$src is missing: the field's checkers are not built (tests/test_checkers.py skips them by name)"

@@ -132,10 +132,11 @@ def _undeclared_type(root):
 
 
 def _undeclared_display_unit(root):
-    """A displayUnit that the variable's unit does not declare."""
+    """A displayUnit that the variable's unit (its own or its declared
+    type's) does not declare."""
     for v in variables(root):
         t = typed(root, v)
-        if is_real(root, v) and t.get("unit") is not None:
+        if is_real(root, v) and (t.get("unit") or t.get("declaredType")):
             t.set("displayUnit", "furlong")
             return True
     return False

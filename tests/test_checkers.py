@@ -4,15 +4,17 @@ from ../shared/fmu-checkers into the cache: the FMU Compliance Checker
 (FMI 2.0 and 3.0).
 
 - fmuCheck finds 0 warnings and 0 errors in every FMI 2.0 archive, in
-  Co-Simulation and, for the plant, Model Exchange;
+  Co-Simulation and, for the plant, Model Exchange, run on the archive's
+  LS-REF stimuli (its result within the cross-check's band);
 - `fmusim validate` is clean on every archive;
 - `fmusim simulate` runs every archive in Co-Simulation on its LS-REF
   stimuli and gives the archive's reference results (made by our master);
   the FMI 2.0 plant in Model Exchange with CVode matches its Co-Simulation
-  run;
+  run (FMI 3.0 Model Exchange: a named skip, fmusim 0.8 cannot run it);
 - `gannet-master validate` passes every good archive (the Reference FMUs,
   ours) and refuses every broken copy (tests/broken_fmus.py) that fmpy or
-  fmusim refuses.
+  fmusim refuses, and every other one too: each breaks a rule issue 38
+  lists. Until branch `validate` is merged these fail, saying so.
 
 Where ../shared/fmu-checkers is missing, setup.sh builds no checker and
 these tests skip, each naming the checker and why."""
@@ -29,6 +31,7 @@ import numpy as np
 import pytest
 from broken_fmus import CASES, broken_copy
 from conftest import CACHE, DIST, MODELS, REFERENCE, require
+from fmpy.cross_check import validate_result
 from fmpy.validation import validate_fmu
 from helpers import ROOT
 
@@ -66,50 +69,14 @@ def fmusim(*args, timeout=600):
 
 
 def fmusim_errors(r):
-    """fmusim's `error:` lines. Its `validate` exits 0 when only the schema
-    check or the archive's paths found problems (0.8 counts the rules'
-    problems alone in its exit status), so a clean run is exit 0 and no
-    such line."""
+    """fmusim's problems: its `error:` lines but the closing "Validation
+    failed", and its exit status. Its `validate` exits 0 when only the
+    schema check or the archive's paths found problems (0.8 counts the
+    rules' problems alone in its exit status), so a clean run is exit 0 and
+    no such line."""
     lines = [ANSI.sub("", line) for line in r.stderr.splitlines()]
-    return [line for line in lines if line.startswith("error")]
-
-
-# ---- fmuCheck ---------------------------------------------------------------
-
-SUMMARY = re.compile(
-    r"FMU reported:\s+(\d+) warning\(s\) and error\(s\)\s+Checker reported:\s+(\d+) Warning\(s\)\s+(\d+) Error\(s\)"
-)
-
-
-# only the plant carries Model Exchange (test_validators.py checks that)
-@pytest.mark.parametrize("model,kind", [(m, "cs") for m in MODELS] + [("GannetPlant", "me")])
-def test_fmucheck_reports_no_warning_and_no_error(model, kind, tmp_path):
-    """fmuCheck at log level 3 (warnings): it checks the model description,
-    loads the binary and simulates the default experiment (CS with a fixed
-    step; ME with forward Euler), and sums up what it and the FMU reported."""
-    fmu = require(DIST / f"{model}.fmu")
-    log, out = tmp_path / "check.log", tmp_path / "out.csv"
-    r = run(checker("fmuCheck.linux64"), "-l", "3", "-k", kind, "-e", log, "-o", out, "-t", tmp_path, fmu)
-    text = log.read_text()
-    assert r.returncode == 0, r.stdout + r.stderr + text
-    summary = SUMMARY.search(text)
-    assert summary, text
-    assert summary.groups() == ("0", "0", "0"), text
-    rows = out.read_text().splitlines()
-    assert rows[0].startswith('"time"') and len(rows) > 2, rows[:3]
-
-
-# ---- fmusim validate ----------------------------------------------------------
-
-
-@pytest.mark.parametrize("archive", ARCHIVES)
-def test_fmusim_validate_is_clean(archive):
-    r = fmusim("validate", require(DIST / f"{archive}.fmu"))
-    assert r.returncode == 0 and fmusim_errors(r) == [], r.stderr
-    assert "Validating model description" in r.stderr, r.stderr
-
-
-# ---- fmusim simulate -----------------------------------------------------------
+    errors = [line for line in lines if line.startswith("error") and line != "error: Validation failed"]
+    return errors if errors or r.returncode == 0 else [f"exit {r.returncode}"]
 
 
 def experiment(archive, folder):
@@ -133,6 +100,56 @@ def read_csv(path):
     return np.genfromtxt(lines, delimiter=",", names=True, deletechars="")
 
 
+# ---- fmuCheck ---------------------------------------------------------------
+
+SUMMARY = re.compile(
+    r"FMU reported:\s+(\d+) warning\(s\) and error\(s\)\s+Checker reported:\s+(\d+) Warning\(s\)\s+(\d+) Error\(s\)"
+)
+
+
+# only the plant carries Model Exchange (test_validators.py checks that)
+@pytest.mark.parametrize("model,kind", [(m, "cs") for m in MODELS] + [("GannetPlant", "me")])
+def test_fmucheck_reports_no_warning_and_no_error(model, kind, tmp_path):
+    """fmuCheck at log level 3 (warnings) on the archive's LS-REF
+    experiment: it checks the model description, loads the binary,
+    simulates (CS at the experiment's step; ME with forward Euler at 1 ms)
+    on the stimuli, and sums up what it and the FMU reported. Its result
+    stays in the FMI cross-check's band around our reference, but no
+    closer: fmuCheck keeps time as a running sum of its step (9.99999999999998
+    s after 100 steps of 0.1 s), so a step in an input at 10 s reaches the
+    FMU one communication step late (docs/interop.md)."""
+    fmu = require(DIST / f"{model}.fmu")
+    start, stop, step, _, stimuli, references = experiment(fmu, tmp_path)
+    log, out = tmp_path / "check.log", tmp_path / "out.csv"
+    h = step if kind == "cs" else 1e-3
+    points = round((stop - start) / step)
+    args = ["-l", "3", "-k", kind, "-e", log, "-o", out, "-t", tmp_path, "-i", stimuli]
+    args += ["-s", repr(stop), "-h", repr(h), "-n", "0" if kind == "cs" else str(points)]
+    r = run(checker("fmuCheck.linux64"), *args, fmu)
+    text = log.read_text()
+    assert r.returncode == 0, r.stdout + r.stderr + text
+    summary = SUMMARY.search(text)
+    assert summary, text
+    assert summary.groups() == ("0", "0", "0"), text
+    reference = read_csv(references)
+    result = read_csv(out)[list(reference.dtype.names)]
+    assert len(result) == points + 1, len(result)
+    assert validate_result(result, reference, start, stop) is None
+
+
+# ---- fmusim validate ----------------------------------------------------------
+
+
+@pytest.mark.parametrize("archive", ARCHIVES)
+def test_fmusim_validate_is_clean(archive):
+    r = fmusim("validate", require(DIST / f"{archive}.fmu"))
+    assert r.returncode == 0 and fmusim_errors(r) == [], r.stderr
+    assert "Validating model description" in r.stderr, r.stderr
+
+
+# ---- fmusim simulate -----------------------------------------------------------
+
+
 def fmusim_run(archive, kind, tmp_path, *extra):
     """fmusim on the archive's LS-REF experiment (its stimuli, start, stop
     and step), recording the reference's variables: (result, reference)."""
@@ -150,8 +167,9 @@ def fmusim_run(archive, kind, tmp_path, *extra):
 
 def at_times(result, times, name):
     """`name` at each of `times`: the last row of that time (after an event,
-    where a Model Exchange run records a time twice)."""
-    index = np.searchsorted(result["time"], times, side="right") - 1
+    where a Model Exchange run records a time twice), a time matching to 1e-9
+    s (fmusim writes t_0 + k h, e.g. 0.30000000000000004)."""
+    index = np.searchsorted(result["time"], times + 1e-9, side="right") - 1
     assert np.allclose(result["time"][index], times, rtol=0, atol=1e-9), "a time the result does not hold"
     return result[name][index]
 
@@ -160,9 +178,13 @@ def at_times(result, times, name):
 def test_fmusim_co_simulation_gives_our_reference_results(archive, tmp_path):
     """fmusim steps the archive on its stimuli as our master did when it
     wrote the reference: the same FMU, the same inputs at the same
-    communication points (fmusim computes t_k = t_0 + k h, as the master
-    does), so the same numbers; 1e-12 of each signal's range leaves room
-    for the last bits of the CSV text only."""
+    communication points. Only the step sizes differ, in the last bit:
+    fmusim passes h_k = t_{k+1} - t_k with t_k = t_0 + k h (0.09999999999999998
+    for k = 3), the master h itself. The plant's RK4 and the navigation's
+    filter carry that ulp on; measured, 1.9e-12 of the range at most
+    (GannetNavigation's y; 1e-14 for the plant). 1e-10 is 50 times that,
+    and far below an input applied one step late (3e-2 of the range for the
+    plant: fmi-sim 0.7's FMI 2.0 run, docs/interop.md)."""
     result, reference = fmusim_run(require(DIST / f"{archive}.fmu"), "cs", tmp_path)
     assert len(result) == len(reference), (len(result), len(reference))
     worst = {}
@@ -171,7 +193,7 @@ def test_fmusim_co_simulation_gives_our_reference_results(archive, tmp_path):
         worst[n] = float(np.max(np.abs(at_times(result, reference["time"], n) - reference[n])) / scale)
     name = max(worst, key=worst.get)
     print(f"{archive}: fmusim CS and the reference differ by {worst[name]:.1e} of the range at most ({name})")
-    assert worst[name] <= 1e-12, (name, worst[name])
+    assert worst[name] <= 1e-10, (name, worst[name])
     assert all(np.ptp(reference[n]) > 0 for n in reference.dtype.names[1:]), "every reference signal moves"
 
 
@@ -191,14 +213,13 @@ def fmusim_fmi3_me_works(tmp_path_factory):
 def test_fmusim_model_exchange_with_cvode_matches_the_co_simulation_run(archive, tmp_path, request):
     """The plant's equations integrated by CVode (BDF, rtol 1e-10 and
     atol = 1e-10 * nominal: fmusim's rule) against the plant's own RK4 in
-    Co-Simulation, both in fmusim on the same stimuli. The gap is the two
-    integrators' error: RK4 at h_int = 0.1 s / ceil(0.1 / h_max) is far
-    below it, and CVode keeps its local error near 1e-10 per unit, which
-    adds up over the 600 steps of the 60 s run; fmpy's CVode at the same
-    tolerance lands 4.1e-8 from the CS run (docs/interop.md). 1e-6 of each
-    signal's range (what tests/test_ls_ref.py allows fmpy's and the
-    master's ME replays) is 25 times that, and 1e4 times below what a
-    wrong derivative would give."""
+    Co-Simulation, both in fmusim on the same stimuli. The gap is CVode's
+    tolerance, not RK4's error: fmpy's CVode lands 4.1e-8 from the CS run
+    at rtol 1e-10 and 1.8e-4 at 1e-6 (docs/interop.md), and fmusim's
+    measures 4.1e-8 of the range at most (v). 1e-6 of each signal's range,
+    what tests/test_ls_ref.py allows fmpy's and the master's ME replays, is
+    25 times that, and far below an input applied one step late (3e-2:
+    fmi-sim 0.7's FMI 2.0 run, docs/interop.md)."""
     if archive.endswith("-fmi3") and not request.getfixturevalue("fmusim_fmi3_me_works"):
         pytest.skip(FMUSIM_FMI3_ME)
     fmu = require(DIST / f"{archive}.fmu")
@@ -278,10 +299,18 @@ BASES = [
     "GannetPlant",
     "GannetPlant-fmi3",
 ]
-# FMI 2.0 lets variables of one type share a value reference (aliases)
-BROKEN = [(b, c) for b in BASES for c in CASES if not (c == "duplicate value reference" and "fmi3" not in b)]
-# Feedthrough has no state, so no `derivative` attribute to break
-BROKEN = [(b, c) for b, c in BROKEN if not (c == "derivative of nothing" and "Feedthrough" in b)]
+
+
+def applies(base, case):
+    """Whether a case has something to break in its base."""
+    if case == "duplicate value reference":
+        return "fmi3" in base  # FMI 2.0 lets variables of one type share one (aliases)
+    if "Feedthrough" in base:
+        return case not in ("derivative of nothing", "undeclared displayUnit")  # no state, no unit
+    return True
+
+
+BROKEN = [(b, c) for b in BASES for c in CASES if applies(b, c)]
 
 
 def base_archive(base):
