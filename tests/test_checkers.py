@@ -287,8 +287,6 @@ def test_master_validate_passes_every_good_archive(group):
     for fmu in archives:
         r = master_validate(fmu)
         assert r.returncode == 0, f"{fmu}: {r.stdout}{r.stderr}"
-        fmpy_problems, fmusim_problems = verdicts(fmu)
-        print(f"{fmu.parent.name}/{fmu.name}: fmpy {len(fmpy_problems)}, fmusim {len(fmusim_problems)} problem(s)")
 
 
 BASES = [
@@ -338,22 +336,31 @@ def problem_lines(r):
     return problems
 
 
-@pytest.mark.parametrize("base,case", BROKEN)
-def test_master_validate_refuses_what_fmpy_or_fmusim_refuses(base, case, broken_dir):
-    fmu = broken(base, case, broken_dir)
-    fmpy_problems, fmusim_problems = verdicts(fmu)
-    r = master_validate(fmu)
-    print(f"{base}, {case}: fmpy {len(fmpy_problems)}, fmusim {len(fmusim_problems)}, ours exit {r.returncode}")
-    if fmpy_problems or fmusim_problems:
-        assert r.returncode == 1, (fmpy_problems, fmusim_problems, r.stdout + r.stderr)
-        problem_lines(r)
+@pytest.mark.parametrize("base", BASES)
+def test_master_validate_refuses_what_fmpy_or_fmusim_refuses(base, broken_dir):
+    """Of one archive's broken copies, those that fmpy or fmusim refuses
+    (fmpy: a problem listed; fmusim: an `error:` line or exit 1), ours
+    refuses too, each with its problem lines and their count."""
+    theirs, ours = set(), set()
+    for case in [c for b, c in BROKEN if b == base]:
+        fmu = broken(base, case, broken_dir)
+        fmpy_problems, fmusim_problems = verdicts(fmu)
+        r = master_validate(fmu)
+        print(f"{base}, {case}: fmpy {len(fmpy_problems)}, fmusim {len(fmusim_problems)}, ours exit {r.returncode}")
+        if fmpy_problems or fmusim_problems:
+            theirs.add(case)
+        if r.returncode == 1 and problem_lines(r):
+            ours.add(case)
+    assert len(theirs) >= 10, theirs
+    assert theirs - ours == set(), f"refused by fmpy or fmusim, not by gannet-master: {sorted(theirs - ours)}"
 
 
 @pytest.mark.parametrize("base,case", BROKEN)
 def test_master_validate_refuses_every_rule_issue_38_lists(base, case, broken_dir):
     """Every case breaks a rule that issue 38 asks `validate` to check, also
     those that neither fmpy nor fmusim 0.8 checks (a `../` in modelIdentifier,
-    start above max, min above max, an output listed twice)."""
+    start above max, min above max, a nominal not above 0, an output listed
+    twice)."""
     r = master_validate(broken(base, case, broken_dir))
     assert r.returncode == 1, r.stdout + r.stderr
     assert problem_lines(r)
