@@ -111,9 +111,15 @@ def test_a_second_set_up_installs_nothing_and_needs_no_network(tmp_path):
     (checkout / ".venv" / ".installed-test").write_text(hashlib.sha256(reqs).hexdigest() + "\n")
     # the caches of an earlier run
     cache = tmp_path / "cache"
-    for f in ["windows/bin/fmi-sim.exe", "reference-fmus/fmi3/StateSpace.fmu"]:
+    for f in [
+        "windows/bin/fmi-sim.exe",
+        "reference-fmus/fmi3/StateSpace.fmu",
+        "fmu-checkers/fmuCheck.linux64",
+        "fmu-checkers/fmusim",
+    ]:
         (cache / f).parent.mkdir(parents=True, exist_ok=True)
         (cache / f).write_bytes(b"")
+        (cache / f).chmod(0o755)
     spec = importlib.util.spec_from_file_location("make_root", ROOT / "tests" / "old_linux" / "make_root.py")
     make_root = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(make_root)
