@@ -1,14 +1,19 @@
 //! The validated document read into a [`ModelDescription`], for FMI 2.0
 //! and 3.0, with the checks the schemas cannot make (names unique,
 //! references that resolve), each refused at its line and column.
+//! [`read`] refuses the first fault; [`read_all`] reads on past each one
+//! and lists them all (`gannet-master validate`).
 
 use super::tree::{Node, Pos};
 use super::types::*;
 use super::ReadError;
 use std::collections::HashMap;
 
-fn semantic<T>(at: Pos, message: impl Into<String>) -> Result<T, ReadError> {
-    Err(ReadError::Rule { at, message: message.into() })
+/// The rules broken so far, in the order the reader met them.
+type Faults = Vec<ReadError>;
+
+fn semantic(faults: &mut Faults, at: Pos, message: impl Into<String>) {
+    faults.push(ReadError::Rule { at, message: message.into() });
 }
 
 fn text(n: &Node, name: &str) -> String {
@@ -23,8 +28,22 @@ fn number(n: &Node, name: &str) -> Option<f64> {
     n.attr(name).and_then(|v| v.trim().parse().ok())
 }
 
-/// The validated root element read.
+/// The validated root element read; the first rule it breaks refused.
 pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
+    let (md, faults) = read_all(root);
+    match faults.into_iter().next() {
+        Some(first) => Err(first),
+        None => Ok(md),
+    }
+}
+
+/// The validated root element read as far as it goes, with every rule it
+/// breaks (each a [`ReadError::Rule`], in document order within each
+/// check): a variable or entry at fault is read without the part that is
+/// wrong (an unknown index left out, a derivative that names no variable
+/// read as none).
+pub fn read_all(root: &Node) -> (ModelDescription, Vec<ReadError>) {
+    let mut faults = Faults::new();
     let fmi3 = root.attr("fmiVersion").is_some_and(|v| v.trim().starts_with('3'));
     let interface = |name: &str| {
         root.child(name).map(|i| InterfaceInfo {
@@ -50,14 +69,18 @@ pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
         step_size: number(d, "stepSize"),
     });
     let types = TypeDefinitions::read(root, fmi3);
-    let variables = if fmi3 { variables3(root, &types)? } else { variables2(root, &types)? };
+    let f = &mut faults;
+    let variables = if fmi3 { variables3(root, &types, f) } else { variables2(root, &types, f) };
     let mut seen: HashMap<&str, &Variable> = HashMap::new();
     for v in &variables {
-        if let Some(first) = seen.insert(&v.name, v) {
-            return semantic(v.at, format!("a second variable named `{}` (the first is at {})", v.name, first.at));
+        if let Some(first) = seen.get(v.name.as_str()) {
+            let message = format!("a second variable named `{}` (the first is at {})", v.name, first.at);
+            semantic(f, v.at, message);
+        } else {
+            seen.insert(&v.name, v);
         }
     }
-    check_dimensions(&variables)?;
+    check_dimensions(&variables, f);
     let mut md = ModelDescription {
         fmi_version: text(root, "fmiVersion"),
         fmi3,
@@ -83,12 +106,12 @@ pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
     };
     if let Some(s) = root.child("ModelStructure") {
         if fmi3 {
-            structure3(s, &mut md)?;
+            structure3(s, &mut md, &mut faults);
         } else {
-            structure2(s, &mut md)?;
+            structure2(s, &mut md, &mut faults);
         }
     }
-    Ok(md)
+    (md, faults)
 }
 
 /// The declared types: each one's unit, and the enumerations' items.
@@ -122,12 +145,9 @@ impl TypeDefinitions {
     }
 
     /// The declared type named on `at`, which must exist.
-    fn check(&self, declared: Option<&str>, at: Pos) -> Result<(), ReadError> {
-        match declared {
-            Some(d) if !self.names.iter().any(|n| n == d) => {
-                semantic(at, format!("declaredType `{d}` is not among the TypeDefinitions"))
-            }
-            _ => Ok(()),
+    fn check(&self, declared: Option<&str>, at: Pos, faults: &mut Faults) {
+        if let Some(d) = declared.filter(|d| !self.names.iter().any(|n| n == d)) {
+            semantic(faults, at, format!("declaredType `{d}` is not among the TypeDefinitions"));
         }
     }
 }
@@ -136,23 +156,40 @@ fn causality(n: &Node) -> Causality {
     n.attr("causality").and_then(|c| Causality::parse(c.trim())).unwrap_or(Causality::Local)
 }
 
-/// The variability given, or the standard's default: continuous for
-/// floats, discrete for every other type.
-fn variability(n: &Node, ty: VarType) -> Variability {
-    n.attr("variability").and_then(|v| Variability::parse(v.trim())).unwrap_or(if ty.is_float() {
+/// The variability given, or [`default_variability`].
+fn variability(n: &Node, ty: VarType, causality: Causality, fmi3: bool) -> Variability {
+    n.attr("variability")
+        .and_then(|v| Variability::parse(v.trim()))
+        .unwrap_or_else(|| default_variability(fmi3, ty, causality))
+}
+
+/// The variability of a variable that gives none: FMI 3.0's default,
+/// fixed for the parameters (structural and calculated too), continuous
+/// for the other floats, discrete for every other type. FMI 2.0's is
+/// continuous whatever the type, which only a Real may be: its other types
+/// are read as discrete (`gannet-master validate` names the fault).
+pub(crate) fn default_variability(fmi3: bool, ty: VarType, causality: Causality) -> Variability {
+    let parameter =
+        matches!(causality, Causality::Parameter | Causality::CalculatedParameter | Causality::StructuralParameter);
+    if fmi3 && parameter {
+        Variability::Fixed
+    } else if ty.is_float() {
         Variability::Continuous
     } else {
         Variability::Discrete
-    })
+    }
 }
 
-fn variables2(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, ReadError> {
-    let Some(list) = root.child("ModelVariables") else { return Ok(Vec::new()) };
+/// FMI 2.0's variables. A ScalarVariable without a type element (which
+/// the schema refuses) is left out.
+fn variables2(root: &Node, types: &TypeDefinitions, faults: &mut Faults) -> Vec<Variable> {
+    let Some(list) = root.child("ModelVariables") else { return Vec::new() };
     let scalars: Vec<&Node> = list.children_named("ScalarVariable").collect();
     let mut out = Vec::new();
     for sv in &scalars {
         let Some(body) = sv.children.iter().find(|c| c.name != "Annotations") else {
-            return semantic(sv.at, "a ScalarVariable without its type element");
+            semantic(faults, sv.at, "a ScalarVariable without its type element");
+            continue;
         };
         let ty = match body.name.as_str() {
             "Real" => VarType::Float64,
@@ -160,18 +197,25 @@ fn variables2(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
             "Boolean" => VarType::Boolean,
             "String" => VarType::String,
             "Enumeration" => VarType::Enumeration,
-            other => return semantic(body.at, format!("<{other}> is no FMI 2.0 type")),
+            other => {
+                semantic(faults, body.at, format!("<{other}> is no FMI 2.0 type"));
+                continue;
+            }
         };
         let declared = body.attr("declaredType").map(str::to_string);
-        types.check(declared.as_deref(), body.at)?;
+        types.check(declared.as_deref(), body.at, faults);
         let derivative = match body.attr("derivative") {
             None => None,
             Some(i) => {
                 let index: usize = i.trim().parse().unwrap_or(0);
-                let Some(of) = index.checked_sub(1).and_then(|k| scalars.get(k)) else {
-                    return semantic(body.at, format!("derivative=\"{i}\" names no variable (1 to {})", scalars.len()));
-                };
-                of.attr("valueReference").and_then(|v| v.trim().parse().ok())
+                match index.checked_sub(1).and_then(|k| scalars.get(k)) {
+                    Some(of) => of.attr("valueReference").and_then(|v| v.trim().parse().ok()),
+                    None => {
+                        let n = scalars.len();
+                        semantic(faults, body.at, format!("derivative=\"{i}\" names no variable (1 to {n})"));
+                        None
+                    }
+                }
             }
         };
         let unit = body
@@ -183,7 +227,7 @@ fn variables2(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
             value_reference: sv.attr("valueReference").and_then(|v| v.trim().parse().ok()).unwrap_or(0),
             ty,
             causality: causality(sv),
-            variability: variability(sv, ty),
+            variability: variability(sv, ty, causality(sv), false),
             initial: sv.attr("initial").map(|s| s.trim().to_string()),
             description: text(sv, "description"),
             declared_type: declared,
@@ -196,20 +240,24 @@ fn variables2(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
             at: sv.at,
         });
     }
-    Ok(out)
+    out
 }
 
-fn variables3(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, ReadError> {
-    let Some(list) = root.child("ModelVariables") else { return Ok(Vec::new()) };
+/// FMI 3.0's variables, then their aliases. An element of no variable
+/// type (which the schema refuses) is left out, and so is a Dimension
+/// that gives neither or both of its attributes.
+fn variables3(root: &Node, types: &TypeDefinitions, faults: &mut Faults) -> Vec<Variable> {
+    let Some(list) = root.child("ModelVariables") else { return Vec::new() };
     let mut out = Vec::new();
     // after every variable, so that the indices of ModelStructure hold
     let mut aliases = Vec::new();
     for v in &list.children {
         let Some(ty) = VarType::from_fmi3(&v.name) else {
-            return semantic(v.at, format!("<{}> is no FMI 3.0 variable type", v.name));
+            semantic(faults, v.at, format!("<{}> is no FMI 3.0 variable type", v.name));
+            continue;
         };
         let declared = v.attr("declaredType").map(str::to_string);
-        types.check(declared.as_deref(), v.at)?;
+        types.check(declared.as_deref(), v.at, faults);
         let start = match ty {
             // one <Start value=""/> per element
             VarType::String | VarType::Binary => v.children_named("Start").map(|s| text(s, "value")).collect(),
@@ -221,7 +269,7 @@ fn variables3(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
             match (number("start"), number("valueReference")) {
                 (Some(n), None) => dimensions.push(Dimension::Fixed(n)),
                 (None, Some(vr)) => dimensions.push(Dimension::Variable(vr as u32)),
-                _ => return semantic(d.at, "a Dimension gives exactly one of `start` and `valueReference`"),
+                _ => semantic(faults, d.at, "a Dimension gives exactly one of `start` and `valueReference`"),
             }
         }
         let unit =
@@ -231,7 +279,7 @@ fn variables3(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
             value_reference: v.attr("valueReference").and_then(|x| x.trim().parse().ok()).unwrap_or(0),
             ty,
             causality: causality(v),
-            variability: variability(v, ty),
+            variability: variability(v, ty, causality(v), true),
             initial: v.attr("initial").map(|s| s.trim().to_string()),
             description: text(v, "description"),
             declared_type: declared,
@@ -258,11 +306,11 @@ fn variables3(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
         };
         out.push(alias);
     }
-    Ok(out)
+    out
 }
 
 /// Each array's dimensions must name an integer variable (FMI 3.0).
-fn check_dimensions(variables: &[Variable]) -> Result<(), ReadError> {
+fn check_dimensions(variables: &[Variable], faults: &mut Faults) {
     for v in variables {
         for d in &v.dimensions {
             if let Dimension::Variable(vr) = d {
@@ -272,68 +320,69 @@ fn check_dimensions(variables: &[Variable]) -> Result<(), ReadError> {
                         && (s.causality == Causality::StructuralParameter || s.variability == Variability::Constant)
                 });
                 if !ok {
-                    return semantic(
-                        v.at,
-                        format!(
-                            "`{}`: a Dimension names valueReference {vr}, which is no integer structural \
-                             parameter or constant",
-                            v.name
-                        ),
+                    let message = format!(
+                        "`{}`: a Dimension names valueReference {vr}, which is no integer structural parameter \
+                         or constant",
+                        v.name
                     );
+                    semantic(faults, v.at, message);
                 }
             }
         }
     }
-    Ok(())
 }
 
-/// FMI 2.0's `ModelStructure`: unknowns by index (from 1).
-fn structure2(s: &Node, md: &mut ModelDescription) -> Result<(), ReadError> {
+/// FMI 2.0's `ModelStructure`: unknowns by index (from 1). An unknown
+/// whose index names no variable is left out, and so is such a dependency.
+fn structure2(s: &Node, md: &mut ModelDescription, faults: &mut Faults) {
     let n = md.variables.len();
-    let index = |at: Pos, i: &str| -> Result<usize, ReadError> {
+    let mut index = |at: Pos, i: &str| -> Option<usize> {
         match i.trim().parse::<usize>() {
-            Ok(k) if (1..=n).contains(&k) => Ok(k - 1),
-            _ => semantic(at, format!("index {i} names no variable (1 to {n})")),
+            Ok(k) if (1..=n).contains(&k) => Some(k - 1),
+            _ => {
+                semantic(faults, at, format!("index {i} names no variable (1 to {n})"));
+                None
+            }
         }
     };
-    let read = |section: &str| -> Result<Vec<Unknown>, ReadError> {
+    let mut read = |section: &str| -> Vec<Unknown> {
         let mut out = Vec::new();
-        let Some(sec) = s.child(section) else { return Ok(out) };
+        let Some(sec) = s.child(section) else { return out };
         for u in sec.children_named("Unknown") {
             let at = u.attr_at("index").map_or(u.at, |a| a.at);
-            let variable = index(at, u.attr("index").unwrap_or_default())?;
-            let dependencies = match u.attr_at("dependencies") {
-                None => None,
-                Some(a) => Some(a.value.split_whitespace().map(|d| index(a.at, d)).collect::<Result<_, _>>()?),
-            };
-            out.push(Unknown { variable, dependencies });
+            let variable = index(at, u.attr("index").unwrap_or_default());
+            let dependencies =
+                u.attr_at("dependencies").map(|a| a.value.split_whitespace().filter_map(|d| index(a.at, d)).collect());
+            if let Some(variable) = variable {
+                out.push(Unknown { variable, dependencies, at: u.at });
+            }
         }
-        Ok(out)
+        out
     };
-    md.outputs = read("Outputs")?;
-    md.derivatives = read("Derivatives")?;
-    md.initial_unknowns = read("InitialUnknowns")?;
-    Ok(())
+    md.outputs = read("Outputs");
+    md.derivatives = read("Derivatives");
+    md.initial_unknowns = read("InitialUnknowns");
 }
 
-/// FMI 3.0's `ModelStructure`: unknowns by value reference.
-fn structure3(s: &Node, md: &mut ModelDescription) -> Result<(), ReadError> {
+/// FMI 3.0's `ModelStructure`: unknowns by value reference. An unknown
+/// whose value reference names no variable is left out, and so is such a
+/// dependency.
+fn structure3(s: &Node, md: &mut ModelDescription, faults: &mut Faults) {
     let by_vr: HashMap<u32, usize> = md.variables.iter().enumerate().map(|(i, v)| (v.value_reference, i)).collect();
-    let find = |at: Pos, vr: &str| -> Result<usize, ReadError> {
-        vr.trim()
-            .parse::<u32>()
-            .ok()
-            .and_then(|vr| by_vr.get(&vr).copied())
-            .map_or_else(|| semantic(at, format!("valueReference {vr} names no variable")), Ok)
+    let mut find = |at: Pos, vr: &str| -> Option<usize> {
+        let found = vr.trim().parse::<u32>().ok().and_then(|vr| by_vr.get(&vr).copied());
+        if found.is_none() {
+            semantic(faults, at, format!("valueReference {vr} names no variable"));
+        }
+        found
     };
     for u in &s.children {
         let at = u.attr_at("valueReference").map_or(u.at, |a| a.at);
-        let variable = find(at, u.attr("valueReference").unwrap_or_default())?;
-        let dependencies = match u.attr_at("dependencies") {
-            None => None,
-            Some(a) => Some(a.value.split_whitespace().map(|d| find(a.at, d)).collect::<Result<_, _>>()?),
-        };
-        let unknown = Unknown { variable, dependencies };
+        let variable = find(at, u.attr("valueReference").unwrap_or_default());
+        let dependencies =
+            u.attr_at("dependencies").map(|a| a.value.split_whitespace().filter_map(|d| find(a.at, d)).collect());
+        let Some(variable) = variable else { continue };
+        let unknown = Unknown { variable, dependencies, at: u.at };
         match u.name.as_str() {
             "Output" => md.outputs.push(unknown),
             "ContinuousStateDerivative" => md.derivatives.push(unknown),
@@ -342,5 +391,4 @@ fn structure3(s: &Node, md: &mut ModelDescription) -> Result<(), ReadError> {
             _ => {}
         }
     }
-    Ok(())
 }

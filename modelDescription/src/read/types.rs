@@ -205,6 +205,8 @@ impl Variable {
 pub struct Unknown {
     pub variable: usize,
     pub dependencies: Option<Vec<usize>>,
+    /// Its element (`<Unknown>`, `<Output>`, …).
+    pub at: Pos,
 }
 
 /// One interface the FMU offers.
