@@ -8,6 +8,7 @@
 
 pub mod description;
 mod lexical;
+pub mod rules;
 pub mod tree;
 pub mod types;
 pub mod xsd;
