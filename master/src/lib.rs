@@ -10,6 +10,7 @@
 //! * [`bench`]: FMI against direct calls, side by side;
 //! * [`campaign`]: robustness campaigns over drawn parameters, on every core;
 //! * [`compare`]: one mission flown once per adaptation law;
+//! * [`validate`]: an FMU checked against its standard (`gannet-master validate`);
 //! * [`out`]: stdout that a closed pipe ends quietly.
 //!
 //! The engine's modules are re-exported under their old paths
@@ -28,6 +29,7 @@ pub mod roles;
 pub mod simulate;
 pub mod staging;
 pub mod summary;
+pub mod validate; // `gannet-master validate`
 
 pub use cosim::{capture, fmu, record, schedule, source, system};
 

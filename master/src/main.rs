@@ -51,6 +51,8 @@ enum Command {
     Info(master::describe::Args),
     /// Simulate one FMU alone with inputs from a CSV, like `fmpy simulate`
     Simulate(master::simulate::Args),
+    /// Check an FMU against its standard (schema, rules, binaries), like `fmusim validate`: exit 1 on a problem
+    Validate(master::validate::Args),
     /// Benchmark: FMI against direct calls, the whole run, a campaign, other masters
     Bench(master::bench::Args),
     /// Run a campaign (many missions over drawn parameters) on every core
@@ -94,6 +96,7 @@ fn main() -> ExitCode {
         }
         Command::Info(args) => master::describe::main(args),
         Command::Simulate(args) => master::simulate::main(args),
+        Command::Validate(args) => return master::validate::main(args),
         Command::Bench(args) => master::bench::main(args),
         Command::Campaign(args) => master::campaign::main(args),
         Command::Compare(args) => master::compare::main(args),
