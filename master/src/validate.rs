@@ -134,14 +134,22 @@ fn entry_names(names: &[String]) -> Vec<String> {
 /// interfaces need, in order, each once, and the interfaces' elements.
 fn identifiers(root: &tree::Node, standard: Standard) -> Vec<(String, Vec<&'static str>, Vec<&'static str>)> {
     let mut out: Vec<(String, Vec<&'static str>, Vec<&'static str>)> = Vec::new();
-    for (element, kind) in [("ModelExchange", Kind::ModelExchange), ("CoSimulation", Kind::CoSimulation)] {
+    // Scheduled Execution's functions are not among those the master calls:
+    // its binary is checked for its place, format and length only
+    let kinds = [
+        ("ModelExchange", Some(Kind::ModelExchange)),
+        ("CoSimulation", Some(Kind::CoSimulation)),
+        ("ScheduledExecution", None),
+    ];
+    for (element, kind) in kinds {
         let Some(id) = root.child(element).and_then(|i| i.attr("modelIdentifier")).filter(|id| is_c_identifier(id))
         else {
             continue;
         };
-        let required = match standard {
-            Standard::Fmi2 => fmi_import::ffi::fmi2::required(kind),
-            Standard::Fmi3 => fmi_import::ffi::fmi3::required(kind),
+        let required = match (standard, kind) {
+            (_, None) => Vec::new(),
+            (Standard::Fmi2, Some(kind)) => fmi_import::ffi::fmi2::required(kind),
+            (Standard::Fmi3, Some(kind)) => fmi_import::ffi::fmi3::required(kind),
         };
         let i = match out.iter().position(|(known, ..)| known == id) {
             Some(i) => i,
