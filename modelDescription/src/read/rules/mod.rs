@@ -77,13 +77,14 @@ pub fn validate(text: &str) -> Vec<Problem> {
         let version = if version.is_empty() { "(none)".into() } else { version };
         return vec![ReadError::Version(version).into()];
     }
-    let mut problems = schema_problems(root.clone());
+    let mut problems = if xsd::check(&root).is_ok() { Vec::new() } else { schema_problems(root.clone()) };
     if problems.is_empty() {
         let (md, faults) = description::read_all(&root);
         let mut c = Context::new(&root, &md);
+        let labels = if faults.is_empty() { HashMap::new() } else { c.labels() };
         for fault in faults {
             let mut p = Problem::from(fault);
-            if let Some(label) = p.at.and_then(|at| c.label(at)) {
+            if let Some(label) = p.at.and_then(|at| labels.get(&(at.line, at.column))) {
                 p.message = format!("{label}: {}", p.message);
             }
             c.problems.push(p);
@@ -217,6 +218,9 @@ struct Context<'a> {
     types: HashMap<&'a str, &'a Node>,
     /// Each unit's element.
     units: HashMap<&'a str, &'a Node>,
+    /// The variable of each value reference (the first, if several have
+    /// it; not an FMI 3.0 alias), by index.
+    by_vr: HashMap<u32, usize>,
     problems: Vec<Problem>,
 }
 
@@ -246,27 +250,43 @@ impl<'a> Context<'a> {
                 units.entry(name).or_insert(u);
             }
         }
-        Context { fmi3, root, md, elements, types, units, problems: Vec::new() }
+        let mut by_vr = HashMap::new();
+        for (i, v) in md.variables.iter().enumerate().filter(|(_, v)| v.alias_of.is_none()) {
+            by_vr.entry(v.value_reference).or_insert(i);
+        }
+        Context { fmi3, root, md, elements, types, units, by_vr, problems: Vec::new() }
     }
 
-    /// What the element at `at` (or whose attribute or child is there) is,
-    /// for a refusal of the reader that names neither variable nor section:
-    /// `variable "x"`, `ModelStructure/Outputs <Unknown>`.
-    fn label(&self, at: Pos) -> Option<String> {
-        let here = |n: &Node| n.at == at || n.attrs.iter().any(|a| a.at == at);
-        let holds = |n: &Node| here(n) || n.children.iter().any(|c| c.at == at);
+    /// What is at each place of the variables and of ModelStructure (an
+    /// element, an attribute, a variable's child), for a refusal of the
+    /// reader that names neither variable nor section: `variable "x"`,
+    /// `ModelStructure/Outputs <Unknown>`. Found once, for every refusal.
+    fn labels(&self) -> HashMap<(usize, usize), String> {
+        let mut out = HashMap::new();
+        let mut put = |n: &Node, label: &str, children: bool| {
+            let places = std::iter::once(n.at).chain(n.attrs.iter().map(|a| a.at));
+            let places = places.chain(n.children.iter().filter(|_| children).map(|c| c.at));
+            for at in places {
+                out.entry((at.line, at.column)).or_insert_with(|| label.to_string());
+            }
+        };
         for (_, v, e) in self.variables() {
-            if holds(e.own) || (e.body.at != e.own.at && holds(e.body)) {
-                return Some(format!("variable {}", quoted(&v.name)));
+            let label = format!("variable {}", quoted(&v.name));
+            put(e.own, &label, true);
+            put(e.body, &label, true);
+        }
+        if let Some(s) = self.root.child("ModelStructure") {
+            for sec in &s.children {
+                if self.fmi3 {
+                    put(sec, &format!("ModelStructure <{}>", sec.name), false);
+                } else {
+                    for u in &sec.children {
+                        put(u, &format!("ModelStructure/{} <{}>", sec.name, u.name), false);
+                    }
+                }
             }
         }
-        let s = self.root.child("ModelStructure")?;
-        if self.fmi3 {
-            let u = s.children.iter().find(|u| here(u))?;
-            return Some(format!("ModelStructure <{}>", u.name));
-        }
-        let section = s.children.iter().find(|sec| sec.children.iter().any(here))?;
-        Some(format!("ModelStructure/{} <Unknown>", section.name))
+        out
     }
 
     fn problem(&mut self, at: Pos, message: String) {

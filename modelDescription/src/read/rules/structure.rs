@@ -8,7 +8,7 @@
 
 use super::{quoted, Context, Elements};
 use crate::read::tree::{Node, Pos};
-use crate::read::types::{Causality, Unknown, Variability, Variable};
+use crate::read::types::{Causality, Unknown, VarType, Variability, Variable};
 use std::collections::{BTreeMap, BTreeSet};
 
 pub(super) fn check(c: &mut Context<'_>) {
@@ -48,6 +48,7 @@ pub(super) fn check(c: &mut Context<'_>) {
     }
     if fmi3 {
         event_indicators(c);
+        clocked_states(c);
     }
     let expected = initial_unknowns(c);
     listed_once(c, &md.initial_unknowns, initial, &expected, "an initial unknown (an output, state or state derivative with initial=\"approx\" or \"calculated\", or a calculated parameter)");
@@ -93,8 +94,7 @@ fn listed_once(c: &mut Context<'_>, list: &[Unknown], section: &str, expected: &
 fn state_of(c: &Context<'_>, e: Elements<'_>) -> Option<Result<usize, String>> {
     let text = e.body.attr("derivative")?;
     let found = if c.fmi3 {
-        let vr: Option<u32> = text.trim().parse().ok();
-        c.md.variables.iter().position(|v| v.alias_of.is_none() && Some(v.value_reference) == vr)
+        text.trim().parse::<u32>().ok().and_then(|vr| c.by_vr.get(&vr).copied())
     } else {
         text.trim().parse::<usize>().ok().and_then(|k| k.checked_sub(1)).filter(|k| *k < c.md.variables.len())
     };
@@ -196,6 +196,33 @@ fn event_indicators(c: &mut Context<'_>) {
                 "<EventIndicator> names variable {}, which is {what}: an event indicator is a continuous Float32 or \
                  Float64",
                 quoted(&v.name)
+            );
+            c.problem(u.at, message);
+        }
+    }
+}
+
+/// FMI 3.0's clocked states: each a variable with clocks and a previous
+/// value, not a Clock itself. (The reader keeps no `<ClockedState>`.)
+fn clocked_states(c: &mut Context<'_>) {
+    let Some(s) = c.root.child("ModelStructure") else { return };
+    for u in s.children_named("ClockedState") {
+        let Some(a) = u.attr_at("valueReference") else { continue };
+        let found = a.value.trim().parse().ok().and_then(|vr: u32| c.by_vr.get(&vr).copied());
+        let Some((v, e)) = found.and_then(|i| c.elements[i].map(|e| (&c.md.variables[i], e))) else {
+            c.problem(a.at, format!("<ClockedState>: valueReference {} names no variable", a.value.trim()));
+            continue;
+        };
+        let name = quoted(&v.name);
+        let faults = [
+            (v.clocks.is_empty(), "has no clocks"),
+            (e.body.attr("previous").is_none(), "has no previous attribute"),
+            (v.ty == VarType::Clock, "is a Clock"),
+        ];
+        for (_, why) in faults.iter().filter(|(bad, _)| *bad) {
+            let message = format!(
+                "<ClockedState> names variable {name}, which {why}: a clocked state is a clocked variable with a \
+                 previous value"
             );
             c.problem(u.at, message);
         }

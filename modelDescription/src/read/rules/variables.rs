@@ -15,6 +15,7 @@ pub(super) fn check(c: &mut Context<'_>) {
         if v.alias_of.is_none() {
             table(c, v, e);
             ranges(c, v, e);
+            clocks(c, v, e);
         }
         units(c, v, e);
     }
@@ -197,6 +198,18 @@ fn independent(c: &mut Context<'_>) {
         let at = c.root.child("ModelVariables").map_or(c.root.at, |l| l.at);
         let message = "no variable has causality=\"independent\": FMI 3.0 needs exactly one (the time)".to_string();
         c.problem(at, message);
+    }
+}
+
+/// FMI 3.0: each value reference of `clocks` names a Clock.
+fn clocks(c: &mut Context<'_>, v: &Variable, e: Elements<'_>) {
+    let Some(a) = e.own.attr_at("clocks") else { return };
+    for vr in a.value.split_whitespace() {
+        let found = vr.parse().ok().and_then(|vr| c.by_vr.get(&vr));
+        if !found.is_some_and(|i| c.md.variables[*i].ty == VarType::Clock) {
+            let message = format!("variable {}: clocks names value reference {vr}, which is no Clock", quoted(&v.name));
+            c.problem(a.at, message);
+        }
     }
 }
 
