@@ -206,7 +206,7 @@ fn clocks(c: &mut Context<'_>, v: &Variable, e: Elements<'_>) {
     let Some(a) = e.own.attr_at("clocks") else { return };
     for vr in a.value.split_whitespace() {
         let found = vr.parse().ok().and_then(|vr| c.by_vr.get(&vr));
-        if !found.is_some_and(|i| c.md.variables[*i].ty == VarType::Clock) {
+        if found.is_none_or(|i| c.md.variables[*i].ty != VarType::Clock) {
             let message = format!("variable {}: clocks names value reference {vr}, which is no Clock", quoted(&v.name));
             c.problem(a.at, message);
         }
