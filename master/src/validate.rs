@@ -32,9 +32,9 @@ pub struct Args {
 }
 
 /// The largest `modelDescription.xml` read (bytes).
-pub const MAX_MODEL_DESCRIPTION: u64 = 256 << 20;
+pub const MAX_MODEL_DESCRIPTION: u64 = 32 << 20;
 /// The largest binary read for its headers (bytes).
-pub const MAX_BINARY: u64 = 1 << 30;
+pub const MAX_BINARY: u64 = 256 << 20;
 
 /// Print every problem of the archive, then their count: exit status 0
 /// if there is none, 1 otherwise.
