@@ -221,6 +221,8 @@ struct Context<'a> {
     /// The variable of each value reference (the first, if several have
     /// it; not an FMI 3.0 alias), by index.
     by_vr: HashMap<u32, usize>,
+    /// Each enumeration type's index in `md.enumerations`.
+    enumerations: HashMap<&'a str, usize>,
     problems: Vec<Problem>,
 }
 
@@ -254,7 +256,8 @@ impl<'a> Context<'a> {
         for (i, v) in md.variables.iter().enumerate().filter(|(_, v)| v.alias_of.is_none()) {
             by_vr.entry(v.value_reference).or_insert(i);
         }
-        Context { fmi3, root, md, elements, types, units, by_vr, problems: Vec::new() }
+        let enumerations = md.enumerations.iter().enumerate().map(|(i, t)| (t.name.as_str(), i)).collect();
+        Context { fmi3, root, md, elements, types, units, by_vr, enumerations, problems: Vec::new() }
     }
 
     /// What is at each place of the variables and of ModelStructure (an

@@ -272,7 +272,7 @@ fn nominal(c: &mut Context<'_>, name: &str, nominal: Option<(&str, Pos)>) {
 
 fn enumeration_item(c: &mut Context<'_>, name: &str, v: &Variable, start: &str, at: Pos) {
     let Some(declared) = &v.declared_type else { return };
-    let Some(t) = c.md.enumerations.iter().find(|t| &t.name == declared) else { return };
+    let Some(t) = c.enumerations.get(declared.as_str()).map(|&i| &c.md.enumerations[i]) else { return };
     let Ok(value) = start.trim().parse::<i64>() else { return };
     if !t.items.iter().any(|(_, x)| *x == value) {
         let items: Vec<String> = t.items.iter().map(|(n, x)| format!("{n}={x}")).collect();
@@ -397,6 +397,13 @@ fn definitions(c: &mut Context<'_>) {
             }
         }
     }
+    // the variables of each declared type, by name
+    let mut users: HashMap<&str, Vec<String>> = HashMap::new();
+    for (_, v, e) in c.variables().filter(|(_, v, _)| v.alias_of.is_none()) {
+        if let Some(t) = e.body.attr("declaredType") {
+            users.entry(t).or_default().push(quoted(&v.name));
+        }
+    }
     for d in root.child("TypeDefinitions").map(|l| l.children.as_slice()).unwrap_or_default() {
         let body = if c.fmi3 { Some(d) } else { d.children.first() };
         let (Some(n), Some(body)) = (d.attr("name"), body) else { continue };
@@ -404,13 +411,7 @@ fn definitions(c: &mut Context<'_>) {
         let attribute = |a: &str| body.attr_at(a).map(|a| (a.value.as_str(), a.at));
         let unit = attribute("unit").map(|(u, at)| {
             if !c.units.contains_key(u) {
-                let users: Vec<String> = c
-                    .variables()
-                    .filter(|(_, v, e)| v.alias_of.is_none() && e.body.attr("declaredType") == Some(n))
-                    .map(|(_, v, _)| quoted(&v.name))
-                    .collect();
-                let users =
-                    if users.is_empty() { String::new() } else { format!(" (the unit of {})", users.join(", ")) };
+                let users = users.get(n).map_or(String::new(), |u| format!(" (the unit of {})", u.join(", ")));
                 c.problem(at, format!("{name}: unit {} is not among the UnitDefinitions{users}", quoted(u)));
             }
             u
