@@ -185,7 +185,7 @@ fn info_lists_every_variable_with_its_unit() {
 
 #[test]
 fn every_option_of_every_subcommand_has_help_text() {
-    for sub in ["run", "info", "simulate", "bench", "campaign"] {
+    for sub in ["run", "info", "simulate", "validate", "bench", "campaign"] {
         let r = master(&[sub, "--help"]);
         let text = String::from_utf8_lossy(&r.stdout);
         let options = text.split("Options:").nth(1).expect("an Options section");
