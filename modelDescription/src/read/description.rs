@@ -5,7 +5,7 @@
 use super::tree::{Node, Pos};
 use super::types::*;
 use super::ReadError;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 fn semantic<T>(at: Pos, message: impl Into<String>) -> Result<T, ReadError> {
     Err(ReadError::Rule { at, message: message.into() })
@@ -23,8 +23,59 @@ fn number(n: &Node, name: &str) -> Option<f64> {
     n.attr(name).and_then(|v| v.trim().parse().ok())
 }
 
+/// `[A-Za-z_][A-Za-z0-9_]*`: what the standards make a `modelIdentifier`
+/// (the name of the binary, and the prefix of its functions), so that it
+/// names a file in its platform folder and nothing outside.
+pub fn is_c_identifier(s: &str) -> bool {
+    let mut bytes = s.bytes();
+    bytes.next().is_some_and(|b| b.is_ascii_alphabetic() || b == b'_')
+        && bytes.all(|b| b.is_ascii_alphanumeric() || b == b'_')
+}
+
+/// `s` in backquotes for a message: control characters escaped (a NUL is
+/// `\0`), and cut after 80 characters (the length given).
+pub fn shown(s: &str) -> String {
+    const MAX: usize = 80;
+    let cut = s.char_indices().nth(MAX).map_or(s.len(), |(i, _)| i);
+    let mut out = String::from("`");
+    for c in s[..cut].chars() {
+        if c.is_control() {
+            out.extend(c.escape_debug());
+        } else {
+            out.push(c);
+        }
+    }
+    out.push('`');
+    if cut < s.len() {
+        out.push_str(&format!("… ({} bytes)", s.len()));
+    }
+    out
+}
+
+/// Every interface's `modelIdentifier` a C identifier ([`is_c_identifier`]),
+/// or the refusal at its place.
+pub fn check_model_identifiers(root: &Node) -> Result<(), ReadError> {
+    for name in ["CoSimulation", "ModelExchange", "ScheduledExecution"] {
+        for i in root.children_named(name) {
+            let (value, at) = i.attr_at("modelIdentifier").map_or(("", i.at), |a| (a.value.as_str(), a.at));
+            if !is_c_identifier(value) {
+                return semantic(
+                    at,
+                    format!(
+                        "<{name}> modelIdentifier {} is not a C identifier (a letter or _, then letters, digits \
+                         and _): it would name a binary outside its platform folder",
+                        shown(value)
+                    ),
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
 /// The validated root element read.
 pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
+    check_model_identifiers(root)?;
     let fmi3 = root.attr("fmiVersion").is_some_and(|v| v.trim().starts_with('3'));
     let interface = |name: &str| {
         root.child(name).map(|i| InterfaceInfo {
@@ -54,7 +105,10 @@ pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
     let mut seen: HashMap<&str, &Variable> = HashMap::new();
     for v in &variables {
         if let Some(first) = seen.insert(&v.name, v) {
-            return semantic(v.at, format!("a second variable named `{}` (the first is at {})", v.name, first.at));
+            return semantic(
+                v.at,
+                format!("a second variable named {} (the first is at {})", shown(&v.name), first.at),
+            );
         }
     }
     check_dimensions(&variables)?;
@@ -94,19 +148,19 @@ pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
 /// The declared types: each one's unit, and the enumerations' items.
 struct TypeDefinitions {
     units: HashMap<String, String>,
-    names: Vec<String>,
+    names: HashSet<String>,
     enumerations: Vec<EnumerationType>,
 }
 
 impl TypeDefinitions {
     fn read(root: &Node, fmi3: bool) -> TypeDefinitions {
-        let mut t = TypeDefinitions { units: HashMap::new(), names: Vec::new(), enumerations: Vec::new() };
+        let mut t = TypeDefinitions { units: HashMap::new(), names: HashSet::new(), enumerations: Vec::new() };
         let Some(defs) = root.child("TypeDefinitions") else { return t };
         for d in &defs.children {
             // FMI 2.0: <SimpleType name><Real unit/></SimpleType>; FMI 3.0: <Float64Type name unit/>
             let (name, body) = if fmi3 { (d.attr("name"), Some(d)) } else { (d.attr("name"), d.children.first()) };
             let (Some(name), Some(body)) = (name, body) else { continue };
-            t.names.push(name.to_string());
+            t.names.insert(name.to_string());
             if let Some(u) = body.attr("unit") {
                 t.units.insert(name.to_string(), u.to_string());
             }
@@ -124,8 +178,8 @@ impl TypeDefinitions {
     /// The declared type named on `at`, which must exist.
     fn check(&self, declared: Option<&str>, at: Pos) -> Result<(), ReadError> {
         match declared {
-            Some(d) if !self.names.iter().any(|n| n == d) => {
-                semantic(at, format!("declaredType `{d}` is not among the TypeDefinitions"))
+            Some(d) if !self.names.contains(d) => {
+                semantic(at, format!("declaredType {} is not among the TypeDefinitions", shown(d)))
             }
             _ => Ok(()),
         }
@@ -263,15 +317,20 @@ fn variables3(root: &Node, types: &TypeDefinitions) -> Result<Vec<Variable>, Rea
 
 /// Each array's dimensions must name an integer variable (FMI 3.0).
 fn check_dimensions(variables: &[Variable]) -> Result<(), ReadError> {
+    // the value references that may size an array, gathered once (a scan
+    // per dimension is quadratic in the number of variables)
+    let sizes: HashSet<u32> = variables
+        .iter()
+        .filter(|s| {
+            s.ty.is_integer()
+                && (s.causality == Causality::StructuralParameter || s.variability == Variability::Constant)
+        })
+        .map(|s| s.value_reference)
+        .collect();
     for v in variables {
         for d in &v.dimensions {
             if let Dimension::Variable(vr) = d {
-                let ok = variables.iter().any(|s| {
-                    s.value_reference == *vr
-                        && s.ty.is_integer()
-                        && (s.causality == Causality::StructuralParameter || s.variability == Variability::Constant)
-                });
-                if !ok {
+                if !sizes.contains(vr) {
                     return semantic(
                         v.at,
                         format!(
@@ -343,4 +402,32 @@ fn structure3(s: &Node, md: &mut ModelDescription) -> Result<(), ReadError> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_model_identifier_is_a_c_identifier_or_refused_at_its_place() {
+        for ok in ["a", "_", "Gannet_Plant2", "_x9"] {
+            assert!(is_c_identifier(ok), "{ok}");
+        }
+        for bad in ["", "9a", "../x", "a/b", "a\\b", "a\0", "a.b", "a b", "é", ".."] {
+            assert!(!is_c_identifier(bad), "{bad}");
+        }
+        let root = super::super::tree::parse(
+            "<fmiModelDescription>\n <CoSimulation modelIdentifier=\"ok\"/>\n <ModelExchange  modelIdentifier=\"../../tmp/evil\"/>\n</fmiModelDescription>",
+        )
+        .unwrap();
+        let e = check_model_identifiers(&root).unwrap_err().to_string();
+        assert!(
+            e.starts_with(
+                "modelDescription.xml:3:18: <ModelExchange> modelIdentifier `../../tmp/evil` is not a C identifier"
+            ),
+            "{e}"
+        );
+        assert_eq!(shown("a\0b"), "`a\\0b`");
+        assert!(shown(&"x".repeat(100)).ends_with("x`… (100 bytes)"));
+    }
 }

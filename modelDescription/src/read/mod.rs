@@ -4,7 +4,9 @@
 //! ([`description`]) with the rules the schemas cannot state. Every
 //! refusal names its line and column. The one reader of the format: the
 //! engine imports FMUs with it, and the tests read back what packaging
-//! writes with it.
+//! writes with it. A document from anywhere is read in bounded memory and
+//! time: the parser refuses one beyond the limits of [`tree`] (depth,
+//! elements, attributes, sizes), and nothing recurses over the document.
 
 pub mod description;
 mod lexical;
@@ -12,7 +14,11 @@ pub mod tree;
 pub mod types;
 pub mod xsd;
 
-pub use tree::Pos;
+pub use description::{check_model_identifiers, is_c_identifier, shown};
+pub use tree::{
+    Pos, MAX_ALL_ATTRIBUTES, MAX_ATTRIBUTES, MAX_DEPTH, MAX_DOCUMENT_BYTES, MAX_ELEMENTS, MAX_NAME_BYTES,
+    MAX_VALUE_BYTES,
+};
 pub use types::*;
 
 /// Why a model description cannot be read.

@@ -113,6 +113,10 @@ fn local(name: &str) -> &str {
     name.rsplit(':').next().unwrap_or(name)
 }
 
+/// An element checked: its children (in the document) with their
+/// declarations (in the schema), to check next.
+type Checked<'n, 's> = Result<Vec<(&'n Node, &'s Node)>, SchemaError>;
+
 impl Schema {
     fn load(files: &[(&str, &str)]) -> Schema {
         let mut s = Schema {
@@ -123,8 +127,8 @@ impl Schema {
             attribute_groups: HashMap::new(),
         };
         for (file, text) in files {
-            let root = parse(text).unwrap_or_else(|e| panic!("{file}: {e}"));
-            for def in root.children {
+            let mut root = parse(text).unwrap_or_else(|e| panic!("{file}: {e}"));
+            for def in std::mem::take(&mut root.children) {
                 let Some(name) = def.attr("name").map(str::to_string) else { continue };
                 let map = match kind(&def) {
                     "element" => &mut s.elements,
@@ -151,17 +155,26 @@ impl Schema {
         }
     }
 
-    /// Check a whole document from its root element.
+    /// Check a whole document from its root element, in document order
+    /// (each element, then its children), with a stack of the elements
+    /// still to check in place of recursion over the document.
     pub fn validate(&self, root: &Node) -> Result<(), SchemaError> {
         let Some(decl) = self.elements.get(&root.name) else {
             let roots = self.elements.keys().cloned().collect();
             return fault(root.at, SchemaFault::Root { found: root.name.clone(), roots });
         };
-        self.element(root, decl)
+        let mut stack = vec![(root, decl)];
+        while let Some((node, decl)) = stack.pop() {
+            let children = self.element(node, decl)?;
+            stack.extend(children.into_iter().rev());
+        }
+        Ok(())
     }
 
-    /// An element against its declaration (a global or local `xs:element`).
-    fn element(&self, node: &Node, decl: &Node) -> Result<(), SchemaError> {
+    /// An element against its declaration (a global or local `xs:element`),
+    /// its children not yet checked: they are returned, each with its
+    /// declaration, for the caller to check.
+    fn element<'n, 'd>(&'d self, node: &'n Node, decl: &'d Node) -> Checked<'n, 'd> {
         let decl = match decl.attr("ref") {
             Some(r) => self.elements.get(local(r)).unwrap_or_else(|| panic!("schema: no element {r}")),
             None => decl,
@@ -175,9 +188,10 @@ impl Schema {
                     return fault(child.at, SchemaFault::TextOnly { element, child: name });
                 }
                 self.simple_value(st, &node.text)
-                    .or_else(|f| fault(node.at, SchemaFault::Text { element: node.name.clone(), fault: f }))
+                    .or_else(|f| fault(node.at, SchemaFault::Text { element: node.name.clone(), fault: f }))?;
+                Ok(Vec::new())
             }
-            Type::Any => Ok(()),
+            Type::Any => Ok(Vec::new()),
         }
     }
 
@@ -198,7 +212,7 @@ impl Schema {
         Type::Any
     }
 
-    fn complex_element(&self, node: &Node, ct: &Node) -> Result<(), SchemaError> {
+    fn complex_element<'n, 'd>(&'d self, node: &'n Node, ct: &'d Node) -> Checked<'n, 'd> {
         let (declared, any_attribute) = self.attribute_uses(ct);
         self.attributes(node, &declared, any_attribute)?;
         let mixed = ct.attr("mixed") == Some("true")
@@ -230,19 +244,20 @@ impl Schema {
         if let Some(p) = &particle {
             p.declarations(&mut decls, &mut wildcard);
         }
+        let mut children = Vec::new();
         for k in kids {
             match decls.get(k.name.as_str()) {
-                Some(d) => self.element(k, d)?,
+                Some(d) => children.push((k, *d)),
                 // a lax wildcard checks what the schema declares, skips the rest
                 None if wildcard == Some(true) => {
                     if let Some(d) = self.elements.get(&k.name) {
-                        self.element(k, d)?;
+                        children.push((k, d));
                     }
                 }
                 None => {}
             }
         }
-        Ok(())
+        Ok(children)
     }
 
     /// The attributes a complex type declares (by name: an attribute of a
