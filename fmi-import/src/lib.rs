@@ -1,8 +1,10 @@
 //! The import side of FMI, knowing no model and no master:
 //!
-//! * [`archive`]: an FMU archive unpacked into a folder of its own (removed
-//!   on every way out), its platform's binary found and checked, the
-//!   resource location in each standard's form;
+//! * [`archive`]: an FMU archive, its entries checked when it is opened
+//!   ([`entries`], [`zipdir`]), read on demand, unpacked into a folder of
+//!   its own (removed on every way out) only to be loaded; its platform's
+//!   binary found and checked, the resource location in each standard's
+//!   form;
 //! * [`binaries`]: a shared library read from its own headers (ELF, PE,
 //!   Mach-O), checked against a platform folder before it is shipped
 //!   (packaging) or against this machine before it is loaded, so that a
@@ -16,7 +18,9 @@
 
 pub mod archive;
 pub mod binaries;
+pub mod entries;
 pub mod ffi;
+pub mod zipdir;
 
 pub use archive::{Archive, ArchiveError, Library};
 pub use ffi::{CallError, CallResult, EventInfo, Kind, LoadError, LogSink, Status, Stepped};

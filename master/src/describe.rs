@@ -2,7 +2,9 @@
 //! variability, type (an array's dimensions too), unit, start and
 //! description, read from the archive's model description (checked against
 //! the FMI schema), and this machine's binary checked from its headers
-//! without loading it: a broken one is an error, as it is for `run`.
+//! without loading it: a broken one is an error, as it is for `run`. Both
+//! are read from the zip file into memory: nothing is unpacked to disk and
+//! no code of the archive is loaded.
 
 use anyhow::{anyhow, Result};
 use cosim::fmu::{open, unsupported, Interface, ModelDescription};
@@ -130,8 +132,7 @@ fn binary_verdict(args: &Args, archive: &Archive, md: &ModelDescription, out: &m
     match chosen {
         None => Ok(()),
         Some((identifier, kind)) => match archive.check_binary(standard, kind, &identifier) {
-            Ok(_) => {
-                let binary = archive.binary_path(standard, &identifier).unwrap_or_default();
+            Ok(binary) => {
                 out.push_str(&format!("\nbinary for this machine: {binary}: can be loaded\n"));
                 Ok(())
             }

@@ -21,6 +21,7 @@ use crate::fmu::{Cell, Fmu, Interface, LoadOptions, ModelDescription};
 use crate::record::{Kind, Recorder, Trace};
 use crate::simulate::{prepare, read_inputs, simulate, Experiment, Outputs};
 use anyhow::{anyhow, bail, Context, Result};
+use fmi_import::archive::{Archive, ArchiveError, MAX_DESCRIPTION_BYTES};
 use model_description::read::tree;
 use std::path::{Path, PathBuf};
 
@@ -56,49 +57,43 @@ struct Reference {
     result: PathBuf,
 }
 
-/// Read the reference experiment of the unpacked archive in `dir`.
-fn find(dir: &Path, fmu: &Path) -> Result<Reference> {
-    let folder = dir.join(LS_REF);
-    let manifest = folder.join("fmi-ls-manifest.xml");
-    let alpha = folder.join("fmi-ls-ref.xml");
-    let read = |p: &Path| -> Result<tree::Node> {
-        let text = std::fs::read_to_string(p).with_context(|| format!("{}: cannot read", p.display()))?;
-        tree::parse(&text).map_err(|e| anyhow!("{}: {e}", p.display()))
-    };
-    let file = |n: &tree::Node| n.attr("source").map(|s| folder.join(s));
-    let Some(path) = [&manifest, &alpha].into_iter().find(|p| p.exists()) else {
+/// Read the reference experiment of `archive`: its manifest read from the
+/// zip file, and each file it names unpacked alone, resolved inside the
+/// archive (a name leaving it is refused).
+fn find(archive: &Archive, fmu: &Path) -> Result<Reference> {
+    let manifest = format!("{LS_REF}/fmi-ls-manifest.xml");
+    let alpha = format!("{LS_REF}/fmi-ls-ref.xml");
+    let Some(path) = [&manifest, &alpha].into_iter().find(|p| archive.holds(p)) else {
         bail!("{}: no reference experiment (no {LS_REF}/fmi-ls-manifest.xml or fmi-ls-ref.xml)", fmu.display())
     };
-    let root = read(path)?;
-    let named = |p: Option<PathBuf>| -> Result<Option<PathBuf>> {
-        match p {
-            Some(p) if !p.exists() => bail!(
-                "{}: {LS_REF}/{} names {}, which the archive does not hold",
-                fmu.display(),
-                path.file_name().unwrap_or_default().to_string_lossy(),
-                p.file_name().unwrap_or_default().to_string_lossy()
-            ),
-            p => Ok(p),
+    let text = archive.read_text(path, MAX_DESCRIPTION_BYTES).map_err(|e| anyhow!("{}: {e}", fmu.display()))?;
+    let root = tree::parse(&text).map_err(|e| anyhow!("{}: {path}:{e}", fmu.display()))?;
+    // a file the manifest names: relative to its folder, inside the archive
+    let named = |n: Option<&tree::Node>| -> Result<Option<PathBuf>> {
+        let Some(source) = n.and_then(|n| n.attr("source")) else { return Ok(None) };
+        let name = format!("{LS_REF}/{source}");
+        match archive.file(&name) {
+            Ok(p) => Ok(Some(p)),
+            Err(ArchiveError::NoFile(_)) => {
+                bail!("{}: {path} names {source}, which the archive does not hold", fmu.display())
+            }
+            Err(e) => bail!("{}: {path} names {source}: {e}", fmu.display()),
         }
     };
     if let Some(e) = root.child("Experiment") {
         let number = |k: &str| e.attr(k).and_then(|v| v.trim().parse().ok());
-        let result =
-            e.child("References").and_then(file).ok_or_else(|| anyhow!("the experiment names no References"))?;
+        let result = named(e.child("References"))?.ok_or_else(|| anyhow!("the experiment names no References"))?;
         return Ok(Reference {
             experiment_start: number("startTime"),
             experiment_stop: number("stopTime"),
             experiment_step: number("stepSize"),
-            stimuli: named(e.child("Stimuli").and_then(file))?,
-            result: named(Some(result))?.expect("given"),
+            stimuli: named(e.child("Stimuli"))?,
+            result,
         });
     }
-    let result = root
-        .children_named("Related")
-        .find(|r| r.attr("role") == Some("result"))
-        .and_then(file)
-        .ok_or_else(|| anyhow!("{}: names no <Experiment> and no <Related role=\"result\">", path.display()))?;
-    let result = named(Some(result))?.expect("given");
+    let related = root.children_named("Related").find(|r| r.attr("role") == Some("result"));
+    let result = named(related)?
+        .ok_or_else(|| anyhow!("{}: {path} names no <Experiment> and no <Related role=\"result\">", fmu.display()))?;
     Ok(Reference { experiment_start: None, experiment_stop: None, experiment_step: None, stimuli: None, result })
 }
 
@@ -228,7 +223,7 @@ pub fn check(path: &Path, mut opts: LoadOptions, sets: &[String], tolerance: f64
     if md.co_simulation.is_none() && md.model_exchange.is_some() {
         opts.interface = crate::fmu::Interface::ModelExchange;
     }
-    let r = find(archive.dir(), path)?;
+    let r = find(&archive, path)?;
     let reference = read_table(&r.result)?;
     let spacing = match (reference.rows.first(), reference.rows.get(1)) {
         (Some(a), Some(b)) => Some(b[0].trim().parse::<f64>()? - a[0].trim().parse::<f64>()?),

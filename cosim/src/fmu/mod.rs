@@ -3,7 +3,7 @@
 //! arrays, variables by name, output dependencies, typed get/set.
 //! Everything above this module is the same for every kind of FMU.
 //!
-//! The archive is unpacked and its binary checked and loaded by
+//! The archive is opened, unpacked and its binary checked and loaded by
 //! `fmi_import`; its model description is read, against the official
 //! schemas, by `model_description::read`.
 
@@ -127,8 +127,10 @@ fn interface_word(i: Interface) -> &'static str {
     }
 }
 
-/// An archive unpacked and its model description read (validated against
-/// the schema of its standard).
+/// An archive opened, its entries checked, and its model description read
+/// from it (validated against the schema of its standard, its
+/// `modelIdentifier`s C identifiers), without unpacking anything:
+/// [`Fmu::load_with`] unpacks it to load it.
 pub fn open(path: &Path) -> Result<(Archive, ModelDescription)> {
     let archive = Archive::open(path).map_err(|e| archive_error(path, e.to_string()))?;
     let text = archive.model_description().map_err(|e| archive_error(path, e.to_string()))?;
