@@ -12,7 +12,7 @@
 //! entry holding more than its header declares is refused once it does.
 
 use crate::binaries::{self, BinaryError};
-use crate::entries::{normalize, Entry, EntryFault, EntryKind, Listing};
+use crate::entries::{is_absolute, normalize, Entry, EntryFault, EntryKind, Listing};
 use crate::ffi::{self, Kind, LoadError};
 use crate::zipdir::{self, DirectoryFault};
 use crate::Standard;
@@ -429,8 +429,13 @@ impl Archive {
     }
 }
 
-/// A name a file of the archive gives, normalized (`a/../b` is `b`):
-/// refused if it is absolute, holds a NUL or leaves the archive's root.
-pub fn archive_path(path: &str) -> Result<String, EntryFault> {
-    normalize(path).map_err(|why| EntryFault { entry: shown(path), why: why.to_string() })
+/// `path`, which a file in the archive's `folder` gives, as a name in the
+/// archive (`a/../b` is `b`): refused if it is absolute, holds a NUL or
+/// leaves the archive's root.
+pub fn archive_path(folder: &str, path: &str) -> Result<String, EntryFault> {
+    let refused = |why: &str| EntryFault { entry: shown(path), why: why.to_string() };
+    if is_absolute(path) {
+        return Err(refused("an absolute name: it would land outside the folder"));
+    }
+    normalize(&format!("{folder}/{path}")).map_err(refused)
 }

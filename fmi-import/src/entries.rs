@@ -41,6 +41,12 @@ pub struct EntryFault {
     pub why: String,
 }
 
+/// `path` starts at a root (`/`, `\`) or a drive (`C:`).
+pub fn is_absolute(path: &str) -> bool {
+    let bytes = path.as_bytes();
+    path.starts_with(['/', '\\']) || (bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic())
+}
+
 /// `path` (an entry's name, or a path an archive's file names) with `/`
 /// between its parts (a `\` is read as one too), `.` and empty parts
 /// dropped, a `..` taking the part before it; refused if it is absolute,
@@ -49,11 +55,10 @@ pub fn normalize(path: &str) -> Result<String, &'static str> {
     if path.contains('\0') {
         return Err("a NUL in the name");
     }
-    let path = path.replace('\\', "/");
-    let bytes = path.as_bytes();
-    if path.starts_with('/') || (bytes.len() >= 2 && bytes[1] == b':' && bytes[0].is_ascii_alphabetic()) {
+    if is_absolute(path) {
         return Err("an absolute name: it would land outside the folder");
     }
+    let path = path.replace('\\', "/");
     let mut parts: Vec<&str> = Vec::new();
     for part in path.split('/') {
         match part {

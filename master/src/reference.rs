@@ -21,7 +21,7 @@ use crate::fmu::{Cell, Fmu, Interface, LoadOptions, ModelDescription};
 use crate::record::{Kind, Recorder, Trace};
 use crate::simulate::{prepare, read_inputs, simulate, Experiment, Outputs};
 use anyhow::{anyhow, bail, Context, Result};
-use fmi_import::archive::{Archive, ArchiveError, MAX_DESCRIPTION_BYTES};
+use fmi_import::archive::{archive_path, Archive, ArchiveError, MAX_DESCRIPTION_BYTES};
 use model_description::read::tree;
 use std::path::{Path, PathBuf};
 
@@ -71,7 +71,7 @@ fn find(archive: &Archive, fmu: &Path) -> Result<Reference> {
     // a file the manifest names: relative to its folder, inside the archive
     let named = |n: Option<&tree::Node>| -> Result<Option<PathBuf>> {
         let Some(source) = n.and_then(|n| n.attr("source")) else { return Ok(None) };
-        let name = format!("{LS_REF}/{source}");
+        let name = archive_path(LS_REF, source).map_err(|e| anyhow!("{}: {path} names {e}", fmu.display()))?;
         match archive.file(&name) {
             Ok(p) => Ok(Some(p)),
             Err(ArchiveError::NoFile(_)) => {

@@ -1,5 +1,6 @@
 //! Tampered archives, each built here from the packed plant
-//! (`GannetPlant.fmu`, FMI 2.0): `info`, `simulate` and `run` on each
+//! (`GannetPlant.fmu`, FMI 2.0; or the archive `GANNET_HOSTILE_SOURCE`
+//! names): `info`, `simulate` and `run` on each
 //! either exit 1 with one `error:` line naming the fault, or run
 //! correctly, within a time limit; nothing is written or loaded outside
 //! the unpacked folder, and no `gannet-fmu-*` folder is left in the
@@ -13,16 +14,21 @@ use std::time::{Duration, Instant};
 use zip::write::SimpleFileOptions;
 use zip::CompressionMethod;
 
-/// The longest a command may take on a tampered archive (a debug build,
-/// on a shared machine).
-const TIME_LIMIT: Duration = Duration::from_secs(60);
+/// The longest a command may take on a tampered archive: a debug build on
+/// a shared machine (the million siblings take 14 s of CPU there, most of
+/// it in the schema check; a quadratic step would take hours).
+const TIME_LIMIT: Duration = Duration::from_secs(180);
 
-/// The entries of an archive: name and bytes (folders left out).
+/// The entries of an archive: name and bytes (folders left out); the
+/// model identifier of its Co-Simulation.
 #[derive(Clone)]
-struct Source(Vec<(String, Vec<u8>)>);
+struct Source(Vec<(String, Vec<u8>)>, String);
 
+/// The packed plant, or the FMI 2.0 archive `GANNET_HOSTILE_SOURCE` names.
 fn plant() -> Source {
-    let path = common::dist().join("GannetPlant.fmu");
+    let path = std::env::var_os("GANNET_HOSTILE_SOURCE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| common::dist().join("GannetPlant.fmu"));
     let mut zip = zip::ZipArchive::new(std::fs::File::open(path).unwrap()).unwrap();
     let mut entries = Vec::new();
     for i in 0..zip.len() {
@@ -33,13 +39,28 @@ fn plant() -> Source {
             entries.push((f.name().to_string(), bytes));
         }
     }
-    Source(entries)
+    let mut s = Source(entries, String::new());
+    let md = s.md();
+    let at = md.find("modelIdentifier=\"").unwrap() + "modelIdentifier=\"".len();
+    s.1 = md[at..at + md[at..].find('"').unwrap()].to_string();
+    s
 }
 
 const MD: &str = "modelDescription.xml";
-const BINARY: &str = "binaries/linux64/GannetPlant.so";
 
 impl Source {
+    /// This machine's binary.
+    fn binary(&self) -> String {
+        format!("binaries/linux64/{}.so", self.1)
+    }
+
+    /// The model description with every `modelIdentifier` set to `to`.
+    fn identifier(self, to: &str) -> Source {
+        let from = format!("modelIdentifier=\"{}\"", self.1);
+        let md = self.md().replace(&from, &format!("modelIdentifier=\"{to}\""));
+        self.with(MD, md)
+    }
+
     fn get(&self, name: &str) -> &[u8] {
         &self.0.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no {name}")).1
     }
@@ -258,9 +279,9 @@ fn symbolic_links_only_point_down_the_folder() {
     work.check("through", &fmu, refused("lies under the symbolic link `resources/d`"));
     // a link as the binary: it points down to the real one
     let real = plant();
-    let so = real.get(BINARY).to_vec();
-    let fmu = real.without(BINARY).with("binaries/linux64/real.so", so).write(&work.path().join("bin.fmu"), |w| {
-        w.add_symlink(BINARY, "real.so", opts).unwrap();
+    let (so, binary) = (real.get(&real.binary()).to_vec(), real.binary());
+    let fmu = real.without(&binary).with("binaries/linux64/real.so", so).write(&work.path().join("bin.fmu"), |w| {
+        w.add_symlink(binary, "real.so", opts).unwrap();
     });
     work.check("binary-link", &fmu, [None, None, None]);
 }
@@ -319,22 +340,23 @@ fn a_model_identifier_is_a_c_identifier_and_no_library_outside_is_loaded() {
     let cases: [(&str, &str); 8] = [
         ("climb", &climb),
         ("absolute", &stem),
-        ("slash", "sub/GannetPlant"),
+        ("slash", "sub/Model"),
         ("dotdot", ".."),
-        ("backslash", "..\\..\\GannetPlant"),
-        ("nul", "Gannet\0Plant"),
+        ("backslash", "..\\..\\Model"),
+        ("nul", "Mo\0del"),
         ("empty", ""),
-        ("digit", "9GannetPlant"),
+        ("digit", "9Model"),
     ];
     for (case, identifier) in cases {
-        let md = plant().md().replace("modelIdentifier=\"GannetPlant\"", &format!("modelIdentifier=\"{identifier}\""));
-        let fmu = plant().with(MD, md).write(&work.path().join(format!("{case}.fmu")), |_| {});
+        let fmu = plant().identifier(identifier).write(&work.path().join(format!("{case}.fmu")), |_| {});
         work.check(case, &fmu, refused("modelIdentifier"));
         assert!(!marker.exists(), "{case}: the library outside was loaded");
     }
     // the control: the same library as the archive's own binary is loaded
     // by `simulate` (its constructor runs), never by `info`
-    let fmu = plant().with(BINARY, bytes).write(&work.path().join("inside.fmu"), |_| {});
+    let source = plant();
+    let binary = source.binary();
+    let fmu = source.with(&binary, bytes).write(&work.path().join("inside.fmu"), |_| {});
     let (code, stderr, _) = work.master(&[std::ffi::OsStr::new("info"), fmu.as_os_str()]);
     assert_eq!(code, Some(0), "{stderr}");
     assert!(!marker.exists(), "info loaded the binary");
@@ -407,7 +429,7 @@ fn broken_zip_files_are_named() {
     std::fs::create_dir(&folder).unwrap();
     work.check("folder", &folder, refused("not an FMU archive (a zip file)"));
     // two entries named modelDescription.xml (the writer refuses one: renamed after)
-    let other = plant().md().replace("GannetPlant", "OtherPlant_");
+    let other = plant().identifier("Other").md();
     let twice = plant().with("modelDescription.xmX", other).write(&work.path().join("tmp2.fmu"), |_| {});
     let bytes = patched(&std::fs::read(&twice).unwrap(), b"modelDescription.xmX", b"modelDescription.xml");
     std::fs::remove_file(&twice).unwrap();
@@ -415,9 +437,10 @@ fn broken_zip_files_are_named() {
     std::fs::write(&twice, bytes).unwrap();
     work.check("twice", &twice, refused("two entries are named `modelDescription.xml`"));
     // the binary cut in half: named by `info` too
-    let so = plant().get(BINARY).to_vec();
-    let fmu = plant().with(BINARY, &so[..so.len() / 2]).write(&work.path().join("half.fmu"), |_| {});
-    work.check("half-binary", &fmu, refused(BINARY));
+    let source = plant();
+    let (so, binary) = (source.get(&source.binary()).to_vec(), source.binary());
+    let fmu = source.with(&binary, &so[..so.len() / 2]).write(&work.path().join("half.fmu"), |_| {});
+    work.check("half-binary", &fmu, refused(&binary));
     let long = format!("resources/{}", "n".repeat(2000));
     let fmu = plant().with(&long, "x").write(&work.path().join("long.fmu"), |_| {});
     work.check("long-name", &fmu, refused("an entry name of 2010 bytes"));
@@ -522,4 +545,37 @@ fn zip_bombs_are_refused_in_bounded_time() {
 #[test]
 fn the_archive_limits_agree_with_the_reader() {
     assert_eq!(fmi_import::archive::MAX_DESCRIPTION_BYTES, model_description::read::MAX_DOCUMENT_BYTES as u64);
+}
+
+#[test]
+fn the_reference_experiment_names_only_files_inside_the_archive() {
+    let work = Work::new("ls-ref");
+    let manifest = "extra/org.fmi-standard.fmi-ls-ref/fmi-ls-manifest.xml";
+    let source = plant();
+    let Some(text) = source.0.iter().find(|(n, _)| n == manifest).map(|(_, b)| String::from_utf8_lossy(b).into_owned())
+    else {
+        eprintln!("the archive has no {manifest}");
+        return;
+    };
+    let stimuli = text.split("<Stimuli").nth(1).and_then(|s| s.split("source=\"").nth(1)).unwrap();
+    let stimuli = &stimuli[..stimuli.find('"').unwrap()];
+    let outside = work.path().join("stimuli.csv");
+    std::fs::write(&outside, "time\n0\n").unwrap();
+    let climb = format!("{}{}", "../".repeat(30), outside.display().to_string().trim_start_matches('/'));
+    for (case, to, fault) in [
+        ("climb", climb.as_str(), "climbs out of the folder"),
+        ("absolute", &outside.display().to_string(), "an absolute name"),
+        ("missing", "none.csv", "names none.csv, which the archive does not hold"),
+    ] {
+        let changed = text.replace(&format!("source=\"{stimuli}\""), &format!("source=\"{to}\""));
+        let fmu = source.clone().with(manifest, changed).write(&work.path().join(format!("{case}.fmu")), |_| {});
+        let (code, stderr, took) = work.master(&["simulate".as_ref(), "--check-reference".as_ref(), fmu.as_os_str()]);
+        let what = format!("{case} ({took:?}): exit {code:?}, stderr:\n{stderr}");
+        assert_eq!(code, Some(1), "{what}");
+        assert!(stderr.lines().count() == 1 && stderr.starts_with("error: ") && stderr.contains(fault), "{what}");
+        assert_eq!(std::fs::read_dir(work.tmp()).unwrap().count(), 0, "{what}");
+    }
+    let fmu = source.write(&work.path().join("as-packed.fmu"), |_| {});
+    let (code, stderr, _) = work.master(&["simulate".as_ref(), "--check-reference".as_ref(), fmu.as_os_str()]);
+    assert_eq!(code, Some(0), "{stderr}");
 }

@@ -1,7 +1,9 @@
 //! The lexical spaces of the XSD built-in types the FMI schemas name, and
 //! the patterns of their simple types: what a simple value may be, and the
-//! typed reason it is not.
+//! typed reason it is not; the schema check's refusals
+//! ([`SchemaError`]).
 
+use super::tree::Pos;
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
@@ -28,6 +30,56 @@ pub enum ValueFault {
     NotHexBinary { value: String },
     #[error("`{value}` is not a dateTime (YYYY-MM-DDThh:mm:ss, an optional zone)")]
     NotDateTime { value: String },
+}
+
+/// A refusal of the schema, with where.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{at}: {fault}")]
+pub struct SchemaError {
+    pub at: Pos,
+    /// Boxed: a model description's reader passes errors up by value.
+    pub fault: Box<SchemaFault>,
+}
+
+/// What the schema refuses, naming the element (and attribute) at fault.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SchemaFault {
+    #[error("the root element is <{found}>, not one of <{}>", roots.join(">, <"))]
+    Root { found: String, roots: Vec<String> },
+    #[error("<{element}> holds text only, not <{child}>")]
+    TextOnly { element: String, child: String },
+    /// The text of a simple-typed element.
+    #[error("<{element}>: {fault}")]
+    Text { element: String, fault: ValueFault },
+    #[error("<{element}> holds elements only, not the text `{text}`")]
+    ElementsOnly { element: String, text: String },
+    /// A child the content model does not allow there; `expected`: the
+    /// element names it allows at that position, if any.
+    #[error("<{element}> is not expected here in <{parent}>{}", expected_list(expected))]
+    Unexpected { element: String, parent: String, expected: Vec<String> },
+    #[error("<{element}> is incomplete{}", expected_list(expected))]
+    Incomplete { element: String, expected: Vec<String> },
+    #[error("<{element}> attribute `{attribute}`: {fault}")]
+    Attribute { element: String, attribute: String, fault: ValueFault },
+    #[error("<{element}> attribute `{attribute}` must be \"{fixed}\"")]
+    Fixed { element: String, attribute: String, fixed: String },
+    #[error("<{element}> has no attribute `{attribute}`")]
+    UnknownAttribute { element: String, attribute: String },
+    #[error("<{element}> lacks the required attribute `{attribute}`")]
+    MissingAttribute { element: String, attribute: String },
+}
+
+/// `; expected <a> or <b>`, or nothing.
+fn expected_list(names: &[String]) -> String {
+    if names.is_empty() {
+        return String::new();
+    }
+    let names: Vec<String> = names.iter().map(|n| format!("<{n}>")).collect();
+    format!("; expected {}", names.join(" or "))
+}
+
+pub(super) fn fault<T>(at: Pos, fault: SchemaFault) -> Result<T, SchemaError> {
+    Err(SchemaError { at, fault: Box::new(fault) })
 }
 
 /// An XSD pattern, implicitly anchored, as the `regex` crate reads it

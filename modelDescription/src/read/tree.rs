@@ -98,9 +98,9 @@ impl Node {
 }
 
 /// Line and column of each byte offset, from the line starts. The last
-/// place found is kept: the parser asks in increasing order, and a column
-/// counted from the line's start each time would make a document of one
-/// long line quadratic.
+/// place found is kept and the next column counted on from it: the parser
+/// asks in the order of the text (a column counted from the line's start
+/// each time would make a document of one long line quadratic).
 struct Lines {
     starts: Vec<usize>,
     /// The last offset asked, with its line and column.
@@ -177,6 +177,8 @@ impl<'t> Parser<'t> {
             let message = format!("<{name}> nests deeper than {MAX_DEPTH} elements (the reader's limit)");
             return Err(self.error(offset, message));
         }
+        // places are asked in the order of the text (see `Lines`)
+        let at = self.lines.at(self.text, offset);
         let base = self.text.as_ptr() as usize;
         let mut attrs = Vec::new();
         // duplicates are found below, in n log n
@@ -206,7 +208,7 @@ impl<'t> Parser<'t> {
         if let Some(a) = repeated(&attrs) {
             return Err(XmlError { at: a.at, message: format!("<{name}>: a second attribute `{}`", a.name) });
         }
-        Ok(Node { name, attrs, children: Vec::new(), text: String::new(), at: self.lines.at(self.text, offset) })
+        Ok(Node { name, attrs, children: Vec::new(), text: String::new(), at })
     }
 
     /// A closed element into its parent, or as the root.
@@ -328,6 +330,17 @@ mod tests {
         assert!(parse(&name).unwrap_err().message.contains("an element name `nnn"));
         let e = parse("<a x=\"1\" y=\"2\" x=\"3\"/>").unwrap_err();
         assert_eq!((e.at.column, e.message.as_str()), (16, "<a>: a second attribute `x`"));
+    }
+
+    #[test]
+    fn a_document_of_one_long_line_is_placed_in_linear_time() {
+        let wide = format!("<a>{}</a>", "<b x=\"1\"/>".repeat(1_000_000));
+        let started = std::time::Instant::now();
+        let a = parse(&wide).unwrap();
+        // quadratic, this takes hours; linear, well under a second optimized
+        assert!(started.elapsed() < std::time::Duration::from_secs(60), "{:?}", started.elapsed());
+        let last = &a.children[999_999];
+        assert_eq!((last.at.column, last.attrs[0].at.column), (4 + 999_999 * 10, 4 + 999_999 * 10 + 3));
     }
 
     #[test]

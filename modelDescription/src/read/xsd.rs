@@ -17,61 +17,11 @@
 //! Anything else in a schema file is a fault of this file, found by the
 //! tests that read every schema.
 
-pub use super::lexical::ValueFault;
-use super::lexical::{builtin, pattern_matches};
-use super::tree::{parse, Node, Pos};
+use super::lexical::{builtin, fault, pattern_matches};
+pub use super::lexical::{SchemaError, SchemaFault, ValueFault};
+use super::tree::{parse, Node};
 use std::collections::{BTreeSet, HashMap};
 use std::sync::OnceLock;
-
-/// A refusal of the schema, with where.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{at}: {fault}")]
-pub struct SchemaError {
-    pub at: Pos,
-    /// Boxed: a model description's reader passes errors up by value.
-    pub fault: Box<SchemaFault>,
-}
-
-/// What the schema refuses, naming the element (and attribute) at fault.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SchemaFault {
-    #[error("the root element is <{found}>, not one of <{}>", roots.join(">, <"))]
-    Root { found: String, roots: Vec<String> },
-    #[error("<{element}> holds text only, not <{child}>")]
-    TextOnly { element: String, child: String },
-    /// The text of a simple-typed element.
-    #[error("<{element}>: {fault}")]
-    Text { element: String, fault: ValueFault },
-    #[error("<{element}> holds elements only, not the text `{text}`")]
-    ElementsOnly { element: String, text: String },
-    /// A child the content model does not allow there; `expected`: the
-    /// element names it allows at that position, if any.
-    #[error("<{element}> is not expected here in <{parent}>{}", expected_list(expected))]
-    Unexpected { element: String, parent: String, expected: Vec<String> },
-    #[error("<{element}> is incomplete{}", expected_list(expected))]
-    Incomplete { element: String, expected: Vec<String> },
-    #[error("<{element}> attribute `{attribute}`: {fault}")]
-    Attribute { element: String, attribute: String, fault: ValueFault },
-    #[error("<{element}> attribute `{attribute}` must be \"{fixed}\"")]
-    Fixed { element: String, attribute: String, fixed: String },
-    #[error("<{element}> has no attribute `{attribute}`")]
-    UnknownAttribute { element: String, attribute: String },
-    #[error("<{element}> lacks the required attribute `{attribute}`")]
-    MissingAttribute { element: String, attribute: String },
-}
-
-/// `; expected <a> or <b>`, or nothing.
-fn expected_list(names: &[String]) -> String {
-    if names.is_empty() {
-        return String::new();
-    }
-    let names: Vec<String> = names.iter().map(|n| format!("<{n}>")).collect();
-    format!("; expected {}", names.join(" or "))
-}
-
-fn fault<T>(at: Pos, fault: SchemaFault) -> Result<T, SchemaError> {
-    Err(SchemaError { at, fault: Box::new(fault) })
-}
 
 /// The schema files of one standard, by file name.
 const FMI2: &[(&str, &str)] = &[
@@ -400,6 +350,19 @@ impl Schema {
     /// Every position after a match of `p` on `kids` from `from`.
     fn ends(&self, p: &Particle<'_>, kids: &[&Node], from: usize, tried: &mut Tried) -> BTreeSet<usize> {
         let (min, max) = p.occurs();
+        if let Particle::Element { name, .. } = p {
+            // a run of the element: what the loop below finds, in one pass
+            let run =
+                kids[from.min(kids.len())..].iter().take(max.unwrap_or(usize::MAX)).take_while(|k| k.name == *name);
+            let run = run.count();
+            if max.is_none_or(|m| run < m) {
+                tried.furthest = tried.furthest.max(from + run);
+                tried.names.entry(from + run).or_default().insert(name.to_string());
+            } else if run > 0 {
+                tried.furthest = tried.furthest.max(from + run - 1);
+            }
+            return if run >= min { (from + min..=from + run).collect() } else { BTreeSet::new() };
+        }
         let mut result = BTreeSet::new();
         let mut frontier = BTreeSet::from([from]);
         let mut seen = BTreeSet::from([from]);
