@@ -221,7 +221,8 @@ impl Archive {
         }
         let mut zip = self.zip.lock().unwrap_or_else(|e| e.into_inner());
         let file = zip.zip.by_index(e.index).map_err(|err| ArchiveError::Unpack(format!("{}: {err}", shown(&name))))?;
-        let mut bytes = Vec::with_capacity(e.size as usize);
+        // (what the header declares is a hint only: at most 64 MiB ahead)
+        let mut bytes = Vec::with_capacity(e.size.min(64 << 20) as usize);
         copy_declared(&name, file, e.size, &mut bytes)?;
         Ok(bytes)
     }

@@ -55,19 +55,14 @@ pub fn shown(s: &str) -> String {
 /// Every interface's `modelIdentifier` a C identifier ([`is_c_identifier`]),
 /// or the refusal at its place.
 pub fn check_model_identifiers(root: &Node) -> Result<(), ReadError> {
-    for name in ["CoSimulation", "ModelExchange", "ScheduledExecution"] {
-        for i in root.children_named(name) {
-            let (value, at) = i.attr_at("modelIdentifier").map_or(("", i.at), |a| (a.value.as_str(), a.at));
-            if !is_c_identifier(value) {
-                return semantic(
-                    at,
-                    format!(
-                        "<{name}> modelIdentifier {} is not a C identifier (a letter or _, then letters, digits \
-                         and _): it would name a binary outside its platform folder",
-                        shown(value)
-                    ),
-                );
-            }
+    let interfaces = ["CoSimulation", "ModelExchange", "ScheduledExecution"];
+    // the first in the document
+    for i in root.children.iter().filter(|c| interfaces.contains(&c.name.as_str())) {
+        let (value, at) = i.attr_at("modelIdentifier").map_or(("", i.at), |a| (a.value.as_str(), a.at));
+        if !is_c_identifier(value) {
+            let why = "is not a C identifier (a letter or _, then letters, digits and _): it would name a binary \
+                       outside its platform folder";
+            return semantic(at, format!("<{}> modelIdentifier {} {why}", i.name, shown(value)));
         }
     }
     Ok(())
