@@ -17,61 +17,11 @@
 //! Anything else in a schema file is a fault of this file, found by the
 //! tests that read every schema.
 
-pub use super::lexical::ValueFault;
-use super::lexical::{builtin, pattern_matches};
-use super::tree::{parse, Node, Pos};
+use super::lexical::{builtin, fault, pattern_matches};
+pub use super::lexical::{SchemaError, SchemaFault, ValueFault};
+use super::tree::{parse, Node};
 use std::collections::{BTreeSet, HashMap};
 use std::sync::OnceLock;
-
-/// A refusal of the schema, with where.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{at}: {fault}")]
-pub struct SchemaError {
-    pub at: Pos,
-    /// Boxed: a model description's reader passes errors up by value.
-    pub fault: Box<SchemaFault>,
-}
-
-/// What the schema refuses, naming the element (and attribute) at fault.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum SchemaFault {
-    #[error("the root element is <{found}>, not one of <{}>", roots.join(">, <"))]
-    Root { found: String, roots: Vec<String> },
-    #[error("<{element}> holds text only, not <{child}>")]
-    TextOnly { element: String, child: String },
-    /// The text of a simple-typed element.
-    #[error("<{element}>: {fault}")]
-    Text { element: String, fault: ValueFault },
-    #[error("<{element}> holds elements only, not the text `{text}`")]
-    ElementsOnly { element: String, text: String },
-    /// A child the content model does not allow there; `expected`: the
-    /// element names it allows at that position, if any.
-    #[error("<{element}> is not expected here in <{parent}>{}", expected_list(expected))]
-    Unexpected { element: String, parent: String, expected: Vec<String> },
-    #[error("<{element}> is incomplete{}", expected_list(expected))]
-    Incomplete { element: String, expected: Vec<String> },
-    #[error("<{element}> attribute `{attribute}`: {fault}")]
-    Attribute { element: String, attribute: String, fault: ValueFault },
-    #[error("<{element}> attribute `{attribute}` must be \"{fixed}\"")]
-    Fixed { element: String, attribute: String, fixed: String },
-    #[error("<{element}> has no attribute `{attribute}`")]
-    UnknownAttribute { element: String, attribute: String },
-    #[error("<{element}> lacks the required attribute `{attribute}`")]
-    MissingAttribute { element: String, attribute: String },
-}
-
-/// `; expected <a> or <b>`, or nothing.
-fn expected_list(names: &[String]) -> String {
-    if names.is_empty() {
-        return String::new();
-    }
-    let names: Vec<String> = names.iter().map(|n| format!("<{n}>")).collect();
-    format!("; expected {}", names.join(" or "))
-}
-
-fn fault<T>(at: Pos, fault: SchemaFault) -> Result<T, SchemaError> {
-    Err(SchemaError { at, fault: Box::new(fault) })
-}
 
 /// The schema files of one standard, by file name.
 const FMI2: &[(&str, &str)] = &[
@@ -113,6 +63,10 @@ fn local(name: &str) -> &str {
     name.rsplit(':').next().unwrap_or(name)
 }
 
+/// An element checked: its children (in the document) with their
+/// declarations (in the schema), to check next.
+type Checked<'n, 's> = Result<Vec<(&'n Node, &'s Node)>, SchemaError>;
+
 impl Schema {
     fn load(files: &[(&str, &str)]) -> Schema {
         let mut s = Schema {
@@ -123,8 +77,8 @@ impl Schema {
             attribute_groups: HashMap::new(),
         };
         for (file, text) in files {
-            let root = parse(text).unwrap_or_else(|e| panic!("{file}: {e}"));
-            for def in root.children {
+            let mut root = parse(text).unwrap_or_else(|e| panic!("{file}: {e}"));
+            for def in std::mem::take(&mut root.children) {
                 let Some(name) = def.attr("name").map(str::to_string) else { continue };
                 let map = match kind(&def) {
                     "element" => &mut s.elements,
@@ -151,17 +105,26 @@ impl Schema {
         }
     }
 
-    /// Check a whole document from its root element.
+    /// Check a whole document from its root element, in document order
+    /// (each element, then its children), with a stack of the elements
+    /// still to check in place of recursion over the document.
     pub fn validate(&self, root: &Node) -> Result<(), SchemaError> {
         let Some(decl) = self.elements.get(&root.name) else {
             let roots = self.elements.keys().cloned().collect();
             return fault(root.at, SchemaFault::Root { found: root.name.clone(), roots });
         };
-        self.element(root, decl)
+        let mut stack = vec![(root, decl)];
+        while let Some((node, decl)) = stack.pop() {
+            let children = self.element(node, decl)?;
+            stack.extend(children.into_iter().rev());
+        }
+        Ok(())
     }
 
-    /// An element against its declaration (a global or local `xs:element`).
-    fn element(&self, node: &Node, decl: &Node) -> Result<(), SchemaError> {
+    /// An element against its declaration (a global or local `xs:element`),
+    /// its children not yet checked: they are returned, each with its
+    /// declaration, for the caller to check.
+    fn element<'n, 'd>(&'d self, node: &'n Node, decl: &'d Node) -> Checked<'n, 'd> {
         let decl = match decl.attr("ref") {
             Some(r) => self.elements.get(local(r)).unwrap_or_else(|| panic!("schema: no element {r}")),
             None => decl,
@@ -175,9 +138,10 @@ impl Schema {
                     return fault(child.at, SchemaFault::TextOnly { element, child: name });
                 }
                 self.simple_value(st, &node.text)
-                    .or_else(|f| fault(node.at, SchemaFault::Text { element: node.name.clone(), fault: f }))
+                    .or_else(|f| fault(node.at, SchemaFault::Text { element: node.name.clone(), fault: f }))?;
+                Ok(Vec::new())
             }
-            Type::Any => Ok(()),
+            Type::Any => Ok(Vec::new()),
         }
     }
 
@@ -198,7 +162,7 @@ impl Schema {
         Type::Any
     }
 
-    fn complex_element(&self, node: &Node, ct: &Node) -> Result<(), SchemaError> {
+    fn complex_element<'n, 'd>(&'d self, node: &'n Node, ct: &'d Node) -> Checked<'n, 'd> {
         let (declared, any_attribute) = self.attribute_uses(ct);
         self.attributes(node, &declared, any_attribute)?;
         let mixed = ct.attr("mixed") == Some("true")
@@ -230,19 +194,20 @@ impl Schema {
         if let Some(p) = &particle {
             p.declarations(&mut decls, &mut wildcard);
         }
+        let mut children = Vec::new();
         for k in kids {
             match decls.get(k.name.as_str()) {
-                Some(d) => self.element(k, d)?,
+                Some(d) => children.push((k, *d)),
                 // a lax wildcard checks what the schema declares, skips the rest
                 None if wildcard == Some(true) => {
                     if let Some(d) = self.elements.get(&k.name) {
-                        self.element(k, d)?;
+                        children.push((k, d));
                     }
                 }
                 None => {}
             }
         }
-        Ok(())
+        Ok(children)
     }
 
     /// The attributes a complex type declares (by name: an attribute of a
@@ -385,6 +350,19 @@ impl Schema {
     /// Every position after a match of `p` on `kids` from `from`.
     fn ends(&self, p: &Particle<'_>, kids: &[&Node], from: usize, tried: &mut Tried) -> BTreeSet<usize> {
         let (min, max) = p.occurs();
+        if let Particle::Element { name, .. } = p {
+            // a run of the element: what the loop below finds, in one pass
+            let run =
+                kids[from.min(kids.len())..].iter().take(max.unwrap_or(usize::MAX)).take_while(|k| k.name == *name);
+            let run = run.count();
+            if max.is_none_or(|m| run < m) {
+                tried.furthest = tried.furthest.max(from + run);
+                tried.names.entry(from + run).or_default().insert(name.to_string());
+            } else if run > 0 {
+                tried.furthest = tried.furthest.max(from + run - 1);
+            }
+            return if run >= min { (from + min..=from + run).collect() } else { BTreeSet::new() };
+        }
         let mut result = BTreeSet::new();
         let mut frontier = BTreeSet::from([from]);
         let mut seen = BTreeSet::from([from]);

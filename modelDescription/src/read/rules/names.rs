@@ -4,14 +4,9 @@
 
 use super::{quoted, Context};
 
-/// Whether `s` is a C identifier, `[A-Za-z_][A-Za-z0-9_]*`: what FMI 2.0
-/// (section 2.2.4) and 3.0 (section 2.4.1) require of `modelIdentifier`.
-/// Such a name has no path separator, no `..`, no NUL.
-pub fn is_c_identifier(s: &str) -> bool {
-    let mut chars = s.chars();
-    chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
-}
+/// The reader's own test of a C name (one definition, also what the
+/// archive and the engine refuse by).
+pub use crate::read::description::is_c_identifier;
 
 pub(super) fn check(c: &mut Context<'_>) {
     interfaces(c);
