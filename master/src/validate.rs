@@ -87,9 +87,21 @@ pub fn problems(path: &Path) -> Vec<String> {
     out
 }
 
+/// The zip file, its directory first checked within the import layer's
+/// limits (entries, directory size, name lengths, a name given twice,
+/// which the zip crate would silently keep one of), as `info` and `run`
+/// check it.
 fn open(path: &Path) -> Result<zip::ZipArchive<std::fs::File>> {
-    let file = std::fs::File::open(path).map_err(|e| anyhow!("cannot open: {e}"))?;
-    zip::ZipArchive::new(file).map_err(|e| anyhow!("not an FMU archive (a zip file): {e}"))
+    let mut file = std::fs::File::open(path).map_err(|e| anyhow!("cannot open: {e}"))?;
+    if file.metadata().is_ok_and(|m| m.is_dir()) {
+        return Err(anyhow!("not an FMU archive (a zip file): a folder"));
+    }
+    let declared = fmi_import::zipdir::check(&mut file).map_err(|e| anyhow!("not an FMU archive (a zip file): {e}"))?;
+    let zip = zip::ZipArchive::new(file).map_err(|e| anyhow!("not an FMU archive (a zip file): {e}"))?;
+    if declared.is_some_and(|n| n != zip.len() as u64) {
+        return Err(anyhow!("not an FMU archive (a zip file): two entries have the same name"));
+    }
+    Ok(zip)
 }
 
 /// The entry `name` read into memory, if the archive has it (a directory
