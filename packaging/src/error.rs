@@ -1,4 +1,5 @@
-//! What can stop packaging, typed; each message names the file at fault.
+//! What can stop packaging, typed; each message names the file, or the
+//! argument, at fault.
 
 use crate::binaries::BinaryError;
 use crate::build::BuildError;
@@ -19,9 +20,10 @@ pub enum Error {
     /// A system file, read with the engine's rules.
     #[error(transparent)]
     System(#[from] system_format::Error),
-    /// A `--platforms` entry that names no platform folder.
-    #[error("`{name}` is not a platform folder; known: {}, or all", crate::platforms::all().join(", "))]
-    UnknownPlatform { name: String },
+    /// A `--platforms` entry that names no platform folder; `known` lists
+    /// the folders there are.
+    #[error("`{name}` is not a platform folder; known: {known}, or all")]
+    UnknownPlatform { name: String, known: String },
     /// An instance whose FMU packaging does not build.
     #[error("{at}: `{file}` is not one of the FMUs packaging builds")]
     UnknownFmu { at: system_format::Location, file: String },

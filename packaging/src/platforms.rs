@@ -4,7 +4,8 @@
 //! out as `--merge` expects (`<folder>/<Model>.<ext>`), so that a binary
 //! built here passes the very checks of one built elsewhere
 //! (`merge::collect`). FMI 2.0's `darwin64` gets a universal library, made
-//! by `lipo` from the two macOS slices.
+//! by `lipo` from the two macOS slices. Also the `--platforms` list, read
+//! against the folders of `binaries::PLATFORMS`.
 
 use crate::build::{self, Build, Target, TARGETS};
 use crate::error::io;
@@ -30,7 +31,8 @@ pub fn parse(list: &str) -> Result<Vec<&'static str>, Error> {
         if name == "all" {
             return Ok(all());
         }
-        let p = binaries::platform(name).ok_or_else(|| Error::UnknownPlatform { name: name.to_string() })?;
+        let p = binaries::platform(name)
+            .ok_or_else(|| Error::UnknownPlatform { name: name.to_string(), known: all().join(", ") })?;
         if !chosen.contains(&p.folder) {
             chosen.push(p.folder);
         }
@@ -175,8 +177,9 @@ mod tests {
     fn platforms_are_known_folders_or_all() {
         assert_eq!(parse("all").unwrap(), all());
         let e = parse("linux64,nowhere").unwrap_err();
-        assert!(matches!(&e, Error::UnknownPlatform { name } if name == "nowhere"), "{e:?}");
+        assert!(matches!(&e, Error::UnknownPlatform { name, .. } if name == "nowhere"), "{e:?}");
         assert!(e.to_string().starts_with("`nowhere` is not a platform folder; known: "), "{e}");
         assert!(e.to_string().ends_with(", or all"), "{e}");
+        assert!(e.to_string().contains(&all().join(", ")), "every folder is named: {e}");
     }
 }
