@@ -1,7 +1,9 @@
 //! The system file as serde reads it: unknown keys are refused, and every
-//! value a message may point at keeps its span.
+//! value a message may point at keeps its span. The types of its own
+//! values live here too (an instance's [`Interface`] and [`Solver`], and
+//! [`not_a_time`]), so that [`crate::resolve`] reads this module and not
+//! the other way round.
 
-use crate::resolve::{Interface, Solver};
 use crate::source::{Error, Location, Source};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -99,6 +101,39 @@ pub struct Output {
     pub discrete_as_reals: bool,
 }
 
+/// Which of an FMU's interfaces to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interface {
+    #[default]
+    CoSimulation,
+    /// The master integrates the FMU's states itself.
+    ModelExchange,
+}
+
+/// Which integrator the master uses for a Model Exchange FMU.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Solver {
+    /// Fixed-step RK4 at the communication step.
+    #[default]
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4), with the instance's tolerance.
+    Dopri5,
+}
+
+/// Why a time (the file's step, or one given on the command line) is
+/// none: not a number, or not finite.
+pub fn not_a_time(t: f64) -> Option<String> {
+    if t.is_nan() {
+        Some("is not a number (a time in seconds)".into())
+    } else if t.is_infinite() {
+        Some("must be finite (a time in seconds)".into())
+    } else {
+        None
+    }
+}
+
 /// One instance as the engine loads it: checked before any FMU is opened.
 #[derive(Debug, Clone)]
 pub struct InstanceSpec {
@@ -124,7 +159,7 @@ impl SystemFile {
     pub fn times(&self, src: &Source) -> Result<(f64, f64, f64), Error> {
         let ex = &self.experiment;
         let (stop, step) = (*ex.stop_time.get_ref(), *ex.step.get_ref());
-        if let Some(why) = crate::resolve::not_a_time(step) {
+        if let Some(why) = not_a_time(step) {
             return src.err(ex.step.span(), format!("step = {step} {why}"));
         }
         if step <= 0.0 {

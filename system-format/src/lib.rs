@@ -4,7 +4,9 @@
 //! optional stop condition), what to record, and events (inputs that
 //! change at given times).
 //!
-//! * [`file`]: the file as serde reads it, every value with its span;
+//! * [`file`]: the file as serde reads it, every value with its span, and
+//!   the types of its own values (an instance's `Interface` and `Solver`,
+//!   what makes a time: [`not_a_time`]);
 //! * [`resolve`]: names checked against each instance's variables, the one
 //!   `connect_by_name` rule, parameter values typed — the
 //!   [`Resolved`](resolve::Resolved) system that the engine runs and that
@@ -20,10 +22,9 @@ pub mod resolve;
 pub mod source;
 pub mod values;
 
-pub use file::{InstanceSpec, SystemFile};
+pub use file::{not_a_time, InstanceSpec, Interface, Solver, SystemFile};
 pub use resolve::{
-    did_you_mean, is_due, nearest, not_a_time, resolve, resolve_with, settable, Event, Interface, Model, Overrides,
-    Port, Resolved, Solver, Var,
+    did_you_mean, is_due, nearest, resolve, resolve_with, settable, Event, Model, Overrides, Port, Resolved, Var,
 };
 pub use source::{Error, Location, Source, Unresolved};
 pub use values::{value_for, value_from_text, Causality, Value, VarType};

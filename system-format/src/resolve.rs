@@ -3,33 +3,11 @@
 //! writes it as SSP and OSP files). Every refusal names the place in the
 //! file.
 
-use crate::file::{ByName, SystemFile};
+use crate::file::{not_a_time, ByName, SystemFile};
 use crate::source::{Error, Source, Unresolved};
 pub use crate::values::{value_for, value_from_text, Causality, Value, VarType};
-use serde::Deserialize;
 use std::path::PathBuf;
 use toml::Spanned;
-
-/// Which of an FMU's interfaces to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Interface {
-    #[default]
-    CoSimulation,
-    /// The master integrates the FMU's states itself.
-    ModelExchange,
-}
-
-/// Which integrator the master uses for a Model Exchange FMU.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Solver {
-    /// Fixed-step RK4 at the communication step.
-    #[default]
-    Rk4,
-    /// Adaptive Dormand–Prince 5(4), with the instance's tolerance.
-    Dopri5,
-}
 
 /// What resolution needs of a variable; the engine's and packaging's
 /// variable records implement it.
@@ -168,17 +146,6 @@ pub fn nearest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) ->
     match near.as_slice() {
         [one] => Some(one),
         _ => None,
-    }
-}
-
-/// Why a time given on the command line is none: not a number, or not finite.
-pub fn not_a_time(t: f64) -> Option<String> {
-    if t.is_nan() {
-        Some("is not a number (a time in seconds)".into())
-    } else if t.is_infinite() {
-        Some("must be finite (a time in seconds)".into())
-    } else {
-        None
     }
 }
 
