@@ -5,7 +5,9 @@
 //! are the state (η, ν) at the communication point, so they do not depend
 //! on the inputs directly (`dependencies=""`).
 
-use crate::{Plant, PlantError, Vector3, Vector6};
+use crate::params::ParamError;
+use crate::plant::StepError;
+use crate::{Plant, Vector3, Vector6};
 use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{ContinuousState, DefaultExperiment, Deps, Interface, ModelInfo, Variable};
@@ -22,6 +24,19 @@ pub struct GannetPlantFmu {
     /// Set at `fmi2ExitInitializationMode`; until then the outputs follow
     /// the initial-state parameters.
     pub initialized: bool,
+}
+
+pub use crate::names::*;
+
+/// Why the plant refused a call: a parameter, or a step.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlantError {
+    /// A parameter or the initial state the equations cannot use.
+    #[error(transparent)]
+    Parameter(#[from] ParamError),
+    /// A step or a derivative that could not be taken.
+    #[error(transparent)]
+    Step(#[from] StepError),
 }
 
 type V = Variable<GannetPlantFmu>;
@@ -52,40 +67,40 @@ impl Interface for GannetPlantFmu {
         V::real_input("current_E", 8, Some("m/s"), "Ocean current, east component (earth-fixed)", |m| m.current[1], |m, v| m.current[1] = v),
         V::real_input("current_D", 9, Some("m/s"), "Ocean current, down component (earth-fixed)", |m| m.current[2], |m, v| m.current[2] = v),
         // --- outputs: eta and nu ---
-        V::real_output("x", 10, Some("m"), "North position (NED)", |m| m.plant.eta[0])
+        V::real_output(ETA[0], 10, Some("m"), "North position (NED)", |m| m.plant.eta[0])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["x0"])),
-        V::real_output("y", 11, Some("m"), "East position (NED)", |m| m.plant.eta[1])
+        V::real_output(ETA[1], 11, Some("m"), "East position (NED)", |m| m.plant.eta[1])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["y0"])),
-        V::real_output("z", 12, Some("m"), "Depth, down positive (NED)", |m| m.plant.eta[2])
+        V::real_output(ETA[2], 12, Some("m"), "Depth, down positive (NED)", |m| m.plant.eta[2])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["z0"])),
-        V::real_output("phi", 13, Some("rad"), "Roll angle", |m| m.plant.eta[3])
+        V::real_output(ETA[3], 13, Some("rad"), "Roll angle", |m| m.plant.eta[3])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["phi0"])),
-        V::real_output("theta", 14, Some("rad"), "Pitch angle", |m| m.plant.eta[4])
+        V::real_output(ETA[4], 14, Some("rad"), "Pitch angle", |m| m.plant.eta[4])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["theta0"])),
-        V::real_output("psi", 15, Some("rad"), "Yaw angle (heading), not wrapped", |m| m.plant.eta[5])
+        V::real_output(ETA[5], 15, Some("rad"), "Yaw angle (heading), not wrapped", |m| m.plant.eta[5])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["psi0"])),
-        V::real_output("u", 16, Some("m/s"), "Surge velocity (body)", |m| m.plant.nu[0])
+        V::real_output(NU[0], 16, Some("m/s"), "Surge velocity (body)", |m| m.plant.nu[0])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["u0"])),
-        V::real_output("v", 17, Some("m/s"), "Sway velocity (body)", |m| m.plant.nu[1])
+        V::real_output(NU[1], 17, Some("m/s"), "Sway velocity (body)", |m| m.plant.nu[1])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["v0"])),
-        V::real_output("w", 18, Some("m/s"), "Heave velocity (body)", |m| m.plant.nu[2])
+        V::real_output(NU[2], 18, Some("m/s"), "Heave velocity (body)", |m| m.plant.nu[2])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["w0"])),
-        V::real_output("p", 19, Some("rad/s"), "Roll rate", |m| m.plant.nu[3])
+        V::real_output(NU[3], 19, Some("rad/s"), "Roll rate", |m| m.plant.nu[3])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["p0"])),
-        V::real_output("q", 20, Some("rad/s"), "Pitch rate", |m| m.plant.nu[4])
+        V::real_output(NU[4], 20, Some("rad/s"), "Pitch rate", |m| m.plant.nu[4])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["q0"])),
-        V::real_output("r", 21, Some("rad/s"), "Yaw rate", |m| m.plant.nu[5])
+        V::real_output(NU[5], 21, Some("rad/s"), "Yaw rate", |m| m.plant.nu[5])
             .output_deps(NO_INPUTS)
             .initial_deps(Deps::On(&["r0"])),
         // --- inertia M (rigid body + added mass), Appendix A ---
@@ -133,18 +148,18 @@ impl Interface for GannetPlantFmu {
     /// Nominals: the mission's scale (tens of metres) for positions, 1 for
     /// angles and linear velocities, 0.1 rad/s for the rates.
     const STATES: &'static [ContinuousState] = &[
-        ContinuousState::new("x", 200, 10.0),
-        ContinuousState::new("y", 201, 10.0),
-        ContinuousState::new("z", 202, 10.0),
-        ContinuousState::new("phi", 203, 1.0),
-        ContinuousState::new("theta", 204, 1.0),
-        ContinuousState::new("psi", 205, 1.0),
-        ContinuousState::new("u", 206, 1.0),
-        ContinuousState::new("v", 207, 1.0),
-        ContinuousState::new("w", 208, 1.0),
-        ContinuousState::new("p", 209, 0.1),
-        ContinuousState::new("q", 210, 0.1),
-        ContinuousState::new("r", 211, 0.1),
+        ContinuousState::new(ETA[0], 200, 10.0),
+        ContinuousState::new(ETA[1], 201, 10.0),
+        ContinuousState::new(ETA[2], 202, 10.0),
+        ContinuousState::new(ETA[3], 203, 1.0),
+        ContinuousState::new(ETA[4], 204, 1.0),
+        ContinuousState::new(ETA[5], 205, 1.0),
+        ContinuousState::new(NU[0], 206, 1.0),
+        ContinuousState::new(NU[1], 207, 1.0),
+        ContinuousState::new(NU[2], 208, 1.0),
+        ContinuousState::new(NU[3], 209, 0.1),
+        ContinuousState::new(NU[4], 210, 0.1),
+        ContinuousState::new(NU[5], 211, 0.1),
     ];
 
     /// OSP-IS groups: τ and ν as the two mechanical ports of the body (the
@@ -157,7 +172,7 @@ impl Interface for GannetPlantFmu {
             "linear_port",
             &[
                 Group::leaf(Force, "force", &[("tau_X", X), ("tau_Y", Y), ("tau_Z", Z)]),
-                Group::leaf(LinearVelocity, "linear_velocity", &[("u", X), ("v", Y), ("w", Z)]),
+                Group::leaf(LinearVelocity, "linear_velocity", &[(NU[0], X), (NU[1], Y), (NU[2], Z)]),
             ],
         ),
         Group::port(
@@ -165,11 +180,11 @@ impl Interface for GannetPlantFmu {
             "angular_port",
             &[
                 Group::leaf(Torque, "torque", &[("tau_K", X), ("tau_M", Y), ("tau_N", Z)]),
-                Group::leaf(AngularVelocity, "angular_velocity", &[("p", X), ("q", Y), ("r", Z)]),
+                Group::leaf(AngularVelocity, "angular_velocity", &[(NU[3], X), (NU[4], Y), (NU[5], Z)]),
             ],
         ),
-        Group::leaf(LinearDisplacement, "position", &[("x", X), ("y", Y), ("z", Z)]),
-        Group::leaf(AngularDisplacement, "attitude", &[("phi", X), ("theta", Y), ("psi", Z)]),
+        Group::leaf(LinearDisplacement, "position", &[(ETA[0], X), (ETA[1], Y), (ETA[2], Z)]),
+        Group::leaf(AngularDisplacement, "attitude", &[(ETA[3], X), (ETA[4], Y), (ETA[5], Z)]),
         Group::leaf(LinearVelocity, "current", &[("current_N", X), ("current_E", Y), ("current_D", Z)]),
     ];
 }
@@ -199,7 +214,7 @@ impl FmuModel for GannetPlantFmu {
     }
 
     fn do_step(&mut self, _t: f64, h: f64, _events: &mut Events) -> Result<(), PlantError> {
-        self.plant.step(h, &self.tau, &self.current)
+        Ok(self.plant.step(h, &self.tau, &self.current)?)
     }
 
     /// Model Exchange: the states in the order of `STATES` (η, then ν).

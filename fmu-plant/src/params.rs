@@ -1,5 +1,7 @@
-//! Plant parameters with the defaults of Appendix A.
+//! The plant's parameters with the defaults of Appendix A, and their
+//! check before the run: each error names the FMU parameter at fault.
 
+use crate::names::{ETA, NU};
 use crate::Vector6;
 use serde::{Deserialize, Serialize};
 
@@ -41,14 +43,19 @@ impl Default for PlantParams {
     }
 }
 
-/// A parameter the equations cannot use, named as the FMU names it
-/// (`m_x`, `d_lin_N`, `h_max`, ...).
+/// A parameter the equations cannot use: its name as the FMU names it
+/// (`m_x`, `d_lin_N`, `h_max`, `z0`, ...), its value, the rule it breaks.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ParamError {
-    #[error("parameter {name} = {value} {rule}")]
-    Invalid { name: String, value: f64, rule: &'static str },
-    #[error("initial state component {component} is not finite")]
-    InitialState { component: usize },
+#[error("parameter {name} = {value} {rule}")]
+pub struct ParamError {
+    pub name: String,
+    pub value: f64,
+    pub rule: String,
+}
+
+/// `Err(parameter name = value rule)`.
+fn bad(name: impl Into<String>, value: f64, rule: &str) -> Result<(), ParamError> {
+    Err(ParamError { name: name.into(), value, rule: rule.into() })
 }
 
 impl PlantParams {
@@ -63,26 +70,23 @@ impl PlantParams {
             ];
             for (prefix, value, ok, rule) in checks {
                 if !(ok && value.is_finite()) {
-                    return Err(ParamError::Invalid { name: format!("{prefix}_{dof}"), value, rule });
+                    return bad(format!("{prefix}_{dof}"), value, rule);
                 }
             }
         }
         if !(self.h_max > 0.0 && self.h_max.is_finite()) {
-            return Err(ParamError::Invalid { name: "h_max".into(), value: self.h_max, rule: "must be > 0" });
+            return bad("h_max", self.h_max, "must be > 0");
         }
         if !self.w_minus_b.is_finite() {
-            return Err(ParamError::Invalid {
-                name: "W_minus_B".into(),
-                value: self.w_minus_b,
-                rule: "must be finite",
-            });
+            return bad("W_minus_B", self.w_minus_b, "must be finite");
         }
         if !crate::kinematics::pitch_ok(self.eta0[4]) {
-            let rule = "is not inside (−90°, 90°), where zyx Euler angles hold";
-            return Err(ParamError::Invalid { name: "theta0".into(), value: self.eta0[4], rule });
+            return bad("theta0", self.eta0[4], "is not inside (−90°, 90°), where zyx Euler angles hold");
         }
-        if let Some(i) = (0..6).find(|&i| !self.eta0[i].is_finite() || !self.nu0[i].is_finite()) {
-            return Err(ParamError::InitialState { component: i });
+        // the initial state: η₀ then ν₀, named as the outputs they start (`z0`, `q0`)
+        let mut initial = ETA.iter().zip(self.eta0.iter()).chain(NU.iter().zip(self.nu0.iter()));
+        if let Some((name, &value)) = initial.find(|(_, v)| !v.is_finite()) {
+            return bad(format!("{name}0"), value, "must be finite");
         }
         Ok(())
     }

@@ -1,17 +1,15 @@
-//! The vehicle's state and its fixed-step RK4 integration.
+//! The vehicle's state and its fixed-step RK4 integration, and why a step
+//! can be refused.
 
 use crate::dynamics::nu_dot;
 use crate::kinematics::eta_dot;
 use crate::{PlantParams, Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
-/// Why the plant refused a call: its parameters, or a step that could not
-/// be taken (the state is then left as it was).
+/// Why a step (or a derivative) could not be taken; the state is then
+/// left as it was.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlantError {
-    /// A parameter or the initial state the equations cannot use.
-    #[error(transparent)]
-    Parameter(#[from] crate::params::ParamError),
+pub enum StepError {
     /// θ reached ±90°, where T(Θ) is singular.
     #[error("pitch reached θ = {:.6}° (±90°), where the Euler-angle kinematics T(Θ) is singular", theta.to_degrees())]
     PitchSingular { theta: f64 },
@@ -82,7 +80,7 @@ impl Plant {
     /// ẋ = (η̇, ν̇) at the current state, with τ and the current held: the
     /// right-hand side that [`Plant::step`] integrates (kinematics eq. (2),
     /// dynamics eq. (1) of Appendix A), for a master's own solver.
-    pub fn state_derivative(&self, tau: &Vector6, current_ned: &Vector3) -> Result<[f64; 12], PlantError> {
+    pub fn state_derivative(&self, tau: &Vector6, current_ned: &Vector3) -> Result<[f64; 12], StepError> {
         let x = State::from_column_slice(&self.state_vector());
         let dx = self.derivative(&x, tau, current_ned)?;
         let mut out = [0.0; 12];
@@ -90,10 +88,10 @@ impl Plant {
         Ok(out)
     }
 
-    fn derivative(&self, x: &State, tau: &Vector6, current: &Vector3) -> Result<State, PlantError> {
+    fn derivative(&self, x: &State, tau: &Vector6, current: &Vector3) -> Result<State, StepError> {
         let eta: Vector6 = x.fixed_rows::<6>(0).into();
         let nu: Vector6 = x.fixed_rows::<6>(6).into();
-        let deta = eta_dot(&eta, &nu).ok_or(PlantError::PitchSingular { theta: eta[4] })?;
+        let deta = eta_dot(&eta, &nu).ok_or(StepError::PitchSingular { theta: eta[4] })?;
         let dnu = nu_dot(&self.params, &eta, &nu, tau, current);
         let mut dx = State::zeros();
         dx.fixed_rows_mut::<6>(0).copy_from(&deta);
@@ -111,12 +109,12 @@ impl Plant {
     /// Advance by a communication step `h` with τ and the current held
     /// constant: classical RK4 with h_int = H / ceil(H / h_max). On error
     /// the state is unchanged.
-    pub fn step(&mut self, h: f64, tau: &Vector6, current_ned: &Vector3) -> Result<(), PlantError> {
+    pub fn step(&mut self, h: f64, tau: &Vector6, current_ned: &Vector3) -> Result<(), StepError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(PlantError::BadStep { h });
+            return Err(StepError::BadStep { h });
         }
         if h / self.params.h_max > MAX_SUBSTEPS {
-            return Err(PlantError::StepTooLong { h, h_max: self.params.h_max });
+            return Err(StepError::StepTooLong { h, h_max: self.params.h_max });
         }
         let n = self.substeps(h);
         let dt = h / n as f64;
@@ -130,10 +128,10 @@ impl Plant {
             let k4 = self.derivative(&(x + k3 * dt), tau, current_ned)?;
             x += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0);
             if !x.iter().all(|v| v.is_finite()) {
-                return Err(PlantError::NonFinite);
+                return Err(StepError::NonFinite);
             }
             if !crate::kinematics::pitch_ok(x[4]) {
-                return Err(PlantError::PitchSingular { theta: x[4] });
+                return Err(StepError::PitchSingular { theta: x[4] });
             }
         }
         self.eta = x.fixed_rows::<6>(0).into();

@@ -1,7 +1,6 @@
 //! The plant against closed-form results of its own equations.
 
-use fmu_plant::params::ParamError;
-use fmu_plant::{Plant, PlantError, PlantParams, Vector3, Vector6};
+use fmu_plant::{ParamError, Plant, PlantParams, StepError, Vector3, Vector6};
 
 fn tau(x: f64, z: f64, n: f64) -> Vector6 {
     Vector6::new(x, 0.0, z, 0.0, 0.0, n)
@@ -142,7 +141,7 @@ fn pitch_at_ninety_degrees_is_an_error_and_the_state_is_kept() {
         }
     }
     let e = error.expect("pitching up at 2 rad/s reaches 90°");
-    assert!(matches!(e, PlantError::PitchSingular { .. }), "{e}");
+    assert!(matches!(e, StepError::PitchSingular { .. }), "{e}");
     assert!(e.to_string().contains("±90°"), "{e}");
 }
 
@@ -151,9 +150,9 @@ fn absurd_commands_give_an_error_not_nan() {
     let mut p = Plant::default();
     let huge = tau(1e300, 1e300, 1e300);
     let r = (0..100).try_for_each(|_| p.step(0.01, &huge, &Vector3::zeros()));
-    assert_eq!(r, Err(PlantError::NonFinite));
+    assert_eq!(r, Err(StepError::NonFinite));
     assert!(p.eta.iter().chain(p.nu.iter()).all(|v| v.is_finite()));
-    assert!(matches!(p.step(0.0, &huge, &Vector3::zeros()), Err(PlantError::BadStep { .. })));
+    assert!(matches!(p.step(0.0, &huge, &Vector3::zeros()), Err(StepError::BadStep { .. })));
 }
 
 #[test]
@@ -170,7 +169,7 @@ fn invalid_parameters_are_named() {
         let mut p = PlantParams::default();
         change(&mut p);
         let e = p.validate().unwrap_err();
-        assert!(matches!(&e, ParamError::Invalid { name: n, .. } if n == name), "`{e}` should name {name}");
+        assert!(matches!(&e, ParamError { name: n, .. } if n == name), "`{e}` should name {name}");
         assert!(e.to_string().starts_with(&format!("parameter {name} = ")), "{e}");
     }
     PlantParams::default().validate().unwrap();
@@ -182,7 +181,7 @@ fn a_step_of_too_many_substeps_is_refused_and_the_state_kept() {
     let before = (p.eta, p.nu);
     // 1e6 s at h_max = 0.01 s: 1e8 RK4 steps, over the 1e7 allowed
     let e = p.step(1e6, &Vector6::zeros(), &Vector3::zeros()).unwrap_err();
-    assert!(matches!(e, PlantError::StepTooLong { .. }), "{e}");
+    assert!(matches!(e, StepError::StepTooLong { .. }), "{e}");
     assert_eq!((p.eta, p.nu), before);
     // just under the limit is taken (1e7 · 0.01 s would be 1e5 s: too slow
     // for a test; the check's side is what matters)
@@ -191,7 +190,7 @@ fn a_step_of_too_many_substeps_is_refused_and_the_state_kept() {
 
 #[test]
 fn a_non_finite_initial_state_is_refused_naming_its_component() {
-    for (eta, nu) in [(Some(2), None), (None, Some(4))] {
+    for (eta, nu, name) in [(Some(2), None, "z0"), (None, Some(4), "q0")] {
         let mut p = PlantParams::default();
         if let Some(i) = eta {
             p.eta0[i] = f64::NAN;
@@ -200,6 +199,10 @@ fn a_non_finite_initial_state_is_refused_naming_its_component() {
             p.nu0[i] = f64::INFINITY;
         }
         let e = p.validate().unwrap_err();
-        assert!(matches!(e, ParamError::InitialState { .. }), "{e}");
+        assert!(matches!(&e, ParamError { name: n, .. } if n == name), "{e}");
+        assert!(
+            e.to_string().starts_with(&format!("parameter {name} = ")) && e.to_string().ends_with("must be finite"),
+            "{e}"
+        );
     }
 }

@@ -70,12 +70,11 @@ fn the_bulk_blocks_agree_with_the_table() {
 #[test]
 fn initialization_checks_the_parameters_and_a_step_moves_the_vehicle() {
     use fmi_export::{Events, FmuModel};
-    use fmu_plant::params::ParamError;
-    use fmu_plant::PlantError;
+    use fmu_plant::{ParamError, PlantError, StepError};
     let mut m = GannetPlantFmu::default();
     m.plant.params.mass[0] = -1.0;
     let e = m.exit_initialization(0.0).unwrap_err();
-    assert!(matches!(&e, PlantError::Parameter(ParamError::Invalid { name, .. }) if name == "m_x"), "{e}");
+    assert!(matches!(&e, PlantError::Parameter(ParamError { name, .. }) if name == "m_x"), "{e}");
 
     let mut m = GannetPlantFmu::default();
     let mut events = Events::default();
@@ -94,5 +93,5 @@ fn initialization_checks_the_parameters_and_a_step_moves_the_vehicle() {
     m.plant.eta[4] = 1.5;
     m.plant.nu[4] = 40.0;
     let e = m.do_step(0.5, 0.5, &mut events).unwrap_err();
-    assert!(matches!(e, PlantError::PitchSingular { .. }), "pitch through 90° is reported: {e}");
+    assert!(matches!(e, PlantError::Step(StepError::PitchSingular { .. })), "pitch through 90° is reported: {e}");
 }
