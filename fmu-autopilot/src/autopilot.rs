@@ -1,10 +1,10 @@
 //! Guidance and the three adaptive controllers, sampled at the
 //! communication points t_k (docs/model.md, "The autopilot").
 
-use crate::config::AutopilotConfig;
 use crate::control::{wrap, DofController, DofError, DofOutput};
 use crate::guidance::{Guidance, Reference};
 use crate::names::{DOF_ESTIMATES, ESTIMATES};
+use crate::params::AutopilotParams;
 use crate::{Vector3, Vector6};
 use serde::{Deserialize, Serialize};
 
@@ -41,7 +41,7 @@ impl Command {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Autopilot {
-    pub config: AutopilotConfig,
+    pub params: AutopilotParams,
     /// `None` until the first command, which starts the mission at its time
     /// with the measured heading ψ(0).
     pub guidance: Option<Guidance>,
@@ -54,13 +54,13 @@ pub struct Autopilot {
 }
 
 impl Autopilot {
-    /// A fresh autopilot; `config` must have passed `validate`.
-    pub fn new(config: AutopilotConfig) -> Self {
+    /// A fresh autopilot; `params` must have passed `validate`.
+    pub fn new(params: AutopilotParams) -> Self {
         Autopilot {
-            surge: DofController::new(config.surge, &config.estimation, false),
-            heave: DofController::new(config.heave, &config.estimation, true),
-            yaw: DofController::new(config.yaw, &config.estimation, false),
-            config,
+            surge: DofController::new(params.surge, &params.estimation, false),
+            heave: DofController::new(params.heave, &params.estimation, true),
+            yaw: DofController::new(params.yaw, &params.estimation, false),
+            params,
             guidance: None,
             started: false,
         }
@@ -72,7 +72,7 @@ impl Autopilot {
         let pos = m.position();
         let psi = m.eta[5];
         if !self.started || self.guidance.is_none() {
-            let c = &self.config;
+            let c = &self.params;
             self.guidance = Some(Guidance::new(c.guidance, c.waypoints.clone(), t, psi));
         }
         let guidance = self.guidance.as_mut().expect("set above");
@@ -82,13 +82,13 @@ impl Autopilot {
         let r = guidance.reference(t, &pos);
         let (s, c) = libm::sincos(psi);
         let along = |v: &Vector3| c * v.x + s * v.y;
-        let limit = self.config.actuator_limits;
+        let limit = self.params.actuator_limits;
         let surge = self.surge.command(
             DofError { e1: along(&(pos - r.pos)), v: m.nu[0], v_d: along(&r.vel), a_d: along(&r.acc), upright: 0.0 },
             limit,
         );
         // cos θ·cos φ, only the extended regressor's heave uses it (0 otherwise)
-        let upright = if self.config.estimation.extended_regressor {
+        let upright = if self.params.estimation.extended_regressor {
             crate::estimation::upright(m.eta[3], m.eta[4])
         } else {
             0.0
@@ -105,7 +105,7 @@ impl Autopilot {
     /// paper's, p̂ += h·(−Γ·Yᵀ·s), eq. 5, explicit Euler) and the samples of
     /// t_{k−1} and t_k.
     pub fn step(&mut self, cmd: &Command, h: f64) {
-        let cfg = &self.config.estimation;
+        let cfg = &self.params.estimation;
         self.surge.adapt(&cmd.surge, cfg, h);
         self.heave.adapt(&cmd.heave, cfg, h);
         self.yaw.adapt(&cmd.yaw, cfg, h);

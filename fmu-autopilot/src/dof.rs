@@ -1,6 +1,6 @@
 //! What the parts of one DOF's controller share, below all of them: the
 //! layout of its parameter vector p̂, its gains, and what the controller
-//! computes at a sampling instant. `config` sets the gains, `control`
+//! computes at a sampling instant. `params` sets the gains, `control`
 //! computes the output, `estimation` adapts p̂ from both; none of them
 //! imports another for these.
 

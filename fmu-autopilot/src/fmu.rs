@@ -7,8 +7,9 @@
 //! adaptation law (`adaptation_law`; the paper's integrates p̂ by explicit
 //! Euler with s_k and Y_k).
 
-use crate::config::AutopilotConfig;
-use crate::estimation::Law;
+use crate::estimation::{Law, UnknownLaw};
+use crate::params::{AutopilotParams, ParamError};
+use crate::waypoints::WaypointError;
 use crate::{Autopilot, Command, Measurement};
 use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
@@ -30,7 +31,7 @@ pub struct MracAutopilotFmu {
 impl Default for MracAutopilotFmu {
     fn default() -> Self {
         MracAutopilotFmu {
-            autopilot: Autopilot::new(AutopilotConfig::default()),
+            autopilot: Autopilot::new(AutopilotParams::default()),
             meas: Measurement::default(),
             cmd: None,
             initialized: false,
@@ -63,8 +64,8 @@ macro_rules! bound {
             $vr,
             Some($unit),
             concat!($which, " bound of ", $est, " under projection"),
-            |m| m.autopilot.config.$dof.$side[$i],
-            |m, v| m.autopilot.config.$dof.$side[$i] = v,
+            |m| m.autopilot.params.$dof.$side[$i],
+            |m, v| m.autopilot.params.$dof.$side[$i] = v,
         )
     };
 }
@@ -105,10 +106,10 @@ impl Interface for MracAutopilotFmu {
             .output_deps(Deps::On(&["x", "y", "z", "phi", "theta", "psi", "w"])),
         V::real_output(COMMANDS[2], 22, Some("N.m"), "Yaw moment command (eq. 4)", |m| m.cmd_or(|c| c.yaw.tau))
             .output_deps(Deps::On(&["x", "y", "z", "psi", "r"])),
-        V::real_output("x_d", 23, Some("m"), "Reference north position", |m| m.cmd_or(|c| c.reference.pos.x)).output_deps(REF_DEPS),
-        V::real_output("y_d", 24, Some("m"), "Reference east position", |m| m.cmd_or(|c| c.reference.pos.y)).output_deps(REF_DEPS),
-        V::real_output("z_d", 25, Some("m"), "Reference depth", |m| m.cmd_or(|c| c.reference.pos.z)).output_deps(REF_DEPS),
-        V::real_output("psi_d", 26, Some("rad"), "Reference heading (course plus line of sight)", |m| m.cmd_or(|c| c.reference.psi)).output_deps(REF_DEPS),
+        V::real_output(REFERENCE[0], 23, Some("m"), "Reference north position", |m| m.cmd_or(|c| c.reference.pos.x)).output_deps(REF_DEPS),
+        V::real_output(REFERENCE[1], 24, Some("m"), "Reference east position", |m| m.cmd_or(|c| c.reference.pos.y)).output_deps(REF_DEPS),
+        V::real_output(REFERENCE[2], 25, Some("m"), "Reference depth", |m| m.cmd_or(|c| c.reference.pos.z)).output_deps(REF_DEPS),
+        V::real_output(REFERENCE[3], 26, Some("rad"), "Reference heading (course plus line of sight)", |m| m.cmd_or(|c| c.reference.psi)).output_deps(REF_DEPS),
         V::real_output(ESTIMATES[0], 30, Some("kg"), "Estimated surge mass", |m| m.autopilot.surge.est.p[0]).output_deps(NO_INPUTS),
         V::real_output(ESTIMATES[1], 31, Some("kg/m"), "Estimated quadratic surge damping", |m| m.autopilot.surge.est.p[1]).output_deps(NO_INPUTS),
         V::real_output(ESTIMATES[2], 32, Some("kg"), "Estimated heave mass", |m| m.autopilot.heave.est.p[0]).output_deps(NO_INPUTS),
@@ -119,41 +120,41 @@ impl Interface for MracAutopilotFmu {
         V::real_output(ESTIMATES[7], 37, Some("kg/s"), "Estimated linear heave damping (extended regressor; 0 otherwise)", |m| m.autopilot.heave.est.p[2]).output_deps(NO_INPUTS),
         V::real_output(ESTIMATES[8], 38, Some("kg.m2/s"), "Estimated linear yaw damping (extended regressor; 0 otherwise)", |m| m.autopilot.yaw.est.p[2]).output_deps(NO_INPUTS),
         V::real_output(ESTIMATES[9], 39, Some("N"), "Estimated weight minus buoyancy (extended regressor; 0 otherwise)", |m| m.autopilot.heave.est.p[3]).output_deps(NO_INPUTS),
-        V::integer_output("waypoint_index", 40, "Index (0-based) of the way-point being approached", |m| m.autopilot.waypoint_index() as i32)
+        V::integer_output(WAYPOINT_INDEX, 40, "Index (0-based) of the way-point being approached", |m| m.autopilot.waypoint_index() as i32)
             .output_deps(REF_DEPS),
-        V::boolean_output("mission_complete", 41, "The last way-point has been reached", |m| m.autopilot.mission_complete())
+        V::boolean_output(MISSION_COMPLETE, 41, "The last way-point has been reached", |m| m.autopilot.mission_complete())
             .output_deps(REF_DEPS),
         // --- gains (Appendix A, entries X, Z, N) ---
-        V::real_parameter("K_D_X", 100, Some("kg/s"), "Surge feedback gain K_D", |m| m.autopilot.config.surge.k_d, |m, v| m.autopilot.config.surge.k_d = v),
-        V::real_parameter("K_D_Z", 101, Some("kg/s"), "Heave feedback gain K_D", |m| m.autopilot.config.heave.k_d, |m, v| m.autopilot.config.heave.k_d = v),
-        V::real_parameter("K_D_N", 102, Some("kg.m2/s"), "Yaw feedback gain K_D", |m| m.autopilot.config.yaw.k_d, |m, v| m.autopilot.config.yaw.k_d = v),
-        V::real_parameter("Lambda_X", 103, Some("1/s"), "Surge error weighting Λ", |m| m.autopilot.config.surge.lambda, |m, v| m.autopilot.config.surge.lambda = v),
-        V::real_parameter("Lambda_Z", 104, Some("1/s"), "Heave error weighting Λ", |m| m.autopilot.config.heave.lambda, |m, v| m.autopilot.config.heave.lambda = v),
-        V::real_parameter("Lambda_N", 105, Some("1/s"), "Yaw error weighting Λ", |m| m.autopilot.config.yaw.lambda, |m, v| m.autopilot.config.yaw.lambda = v),
-        V::real_parameter("Gamma_X", 106, None, "Surge adaptation gain Γ (0: no adaptation)", |m| m.autopilot.config.surge.gamma, |m, v| m.autopilot.config.surge.gamma = v),
-        V::real_parameter("Gamma_Z", 107, None, "Heave adaptation gain Γ (0: no adaptation)", |m| m.autopilot.config.heave.gamma, |m, v| m.autopilot.config.heave.gamma = v),
-        V::real_parameter("Gamma_N", 108, None, "Yaw adaptation gain Γ (0: no adaptation)", |m| m.autopilot.config.yaw.gamma, |m, v| m.autopilot.config.yaw.gamma = v),
+        V::real_parameter("K_D_X", 100, Some("kg/s"), "Surge feedback gain K_D", |m| m.autopilot.params.surge.k_d, |m, v| m.autopilot.params.surge.k_d = v),
+        V::real_parameter("K_D_Z", 101, Some("kg/s"), "Heave feedback gain K_D", |m| m.autopilot.params.heave.k_d, |m, v| m.autopilot.params.heave.k_d = v),
+        V::real_parameter("K_D_N", 102, Some("kg.m2/s"), "Yaw feedback gain K_D", |m| m.autopilot.params.yaw.k_d, |m, v| m.autopilot.params.yaw.k_d = v),
+        V::real_parameter("Lambda_X", 103, Some("1/s"), "Surge error weighting Λ", |m| m.autopilot.params.surge.lambda, |m, v| m.autopilot.params.surge.lambda = v),
+        V::real_parameter("Lambda_Z", 104, Some("1/s"), "Heave error weighting Λ", |m| m.autopilot.params.heave.lambda, |m, v| m.autopilot.params.heave.lambda = v),
+        V::real_parameter("Lambda_N", 105, Some("1/s"), "Yaw error weighting Λ", |m| m.autopilot.params.yaw.lambda, |m, v| m.autopilot.params.yaw.lambda = v),
+        V::real_parameter("Gamma_X", 106, None, "Surge adaptation gain Γ (0: no adaptation)", |m| m.autopilot.params.surge.gamma, |m, v| m.autopilot.params.surge.gamma = v),
+        V::real_parameter("Gamma_Z", 107, None, "Heave adaptation gain Γ (0: no adaptation)", |m| m.autopilot.params.heave.gamma, |m, v| m.autopilot.params.heave.gamma = v),
+        V::real_parameter("Gamma_N", 108, None, "Yaw adaptation gain Γ (0: no adaptation)", |m| m.autopilot.params.yaw.gamma, |m, v| m.autopilot.params.yaw.gamma = v),
         // --- initial estimates: half the nominal values ---
-        V::real_parameter("m_x_hat0", 110, Some("kg"), "Initial surge mass estimate", |m| m.autopilot.config.surge.m_hat0, |m, v| m.autopilot.config.surge.m_hat0 = v),
-        V::real_parameter("d_x_hat0", 111, Some("kg/m"), "Initial quadratic surge damping estimate", |m| m.autopilot.config.surge.d_hat0, |m, v| m.autopilot.config.surge.d_hat0 = v),
-        V::real_parameter("m_z_hat0", 112, Some("kg"), "Initial heave mass estimate", |m| m.autopilot.config.heave.m_hat0, |m, v| m.autopilot.config.heave.m_hat0 = v),
-        V::real_parameter("d_z_hat0", 113, Some("kg/m"), "Initial quadratic heave damping estimate", |m| m.autopilot.config.heave.d_hat0, |m, v| m.autopilot.config.heave.d_hat0 = v),
-        V::real_parameter("m_N_hat0", 114, Some("kg.m2"), "Initial yaw inertia estimate", |m| m.autopilot.config.yaw.m_hat0, |m, v| m.autopilot.config.yaw.m_hat0 = v),
-        V::real_parameter("d_N_hat0", 115, Some("kg.m2"), "Initial quadratic yaw damping estimate", |m| m.autopilot.config.yaw.d_hat0, |m, v| m.autopilot.config.yaw.d_hat0 = v),
-        V::real_parameter("d_lin_x_hat0", 116, Some("kg/s"), "Initial linear surge damping estimate (extended regressor)", |m| m.autopilot.config.surge.d_lin_hat0, |m, v| m.autopilot.config.surge.d_lin_hat0 = v),
-        V::real_parameter("d_lin_z_hat0", 117, Some("kg/s"), "Initial linear heave damping estimate (extended regressor)", |m| m.autopilot.config.heave.d_lin_hat0, |m, v| m.autopilot.config.heave.d_lin_hat0 = v),
-        V::real_parameter("d_lin_N_hat0", 118, Some("kg.m2/s"), "Initial linear yaw damping estimate (extended regressor)", |m| m.autopilot.config.yaw.d_lin_hat0, |m, v| m.autopilot.config.yaw.d_lin_hat0 = v),
-        V::real_parameter("W_minus_B_hat0", 119, Some("N"), "Initial weight-minus-buoyancy estimate (extended regressor)", |m| m.autopilot.config.heave.w_minus_b_hat0, |m, v| m.autopilot.config.heave.w_minus_b_hat0 = v),
+        V::real_parameter("m_x_hat0", 110, Some("kg"), "Initial surge mass estimate", |m| m.autopilot.params.surge.m_hat0, |m, v| m.autopilot.params.surge.m_hat0 = v),
+        V::real_parameter("d_x_hat0", 111, Some("kg/m"), "Initial quadratic surge damping estimate", |m| m.autopilot.params.surge.d_hat0, |m, v| m.autopilot.params.surge.d_hat0 = v),
+        V::real_parameter("m_z_hat0", 112, Some("kg"), "Initial heave mass estimate", |m| m.autopilot.params.heave.m_hat0, |m, v| m.autopilot.params.heave.m_hat0 = v),
+        V::real_parameter("d_z_hat0", 113, Some("kg/m"), "Initial quadratic heave damping estimate", |m| m.autopilot.params.heave.d_hat0, |m, v| m.autopilot.params.heave.d_hat0 = v),
+        V::real_parameter("m_N_hat0", 114, Some("kg.m2"), "Initial yaw inertia estimate", |m| m.autopilot.params.yaw.m_hat0, |m, v| m.autopilot.params.yaw.m_hat0 = v),
+        V::real_parameter("d_N_hat0", 115, Some("kg.m2"), "Initial quadratic yaw damping estimate", |m| m.autopilot.params.yaw.d_hat0, |m, v| m.autopilot.params.yaw.d_hat0 = v),
+        V::real_parameter("d_lin_x_hat0", 116, Some("kg/s"), "Initial linear surge damping estimate (extended regressor)", |m| m.autopilot.params.surge.d_lin_hat0, |m, v| m.autopilot.params.surge.d_lin_hat0 = v),
+        V::real_parameter("d_lin_z_hat0", 117, Some("kg/s"), "Initial linear heave damping estimate (extended regressor)", |m| m.autopilot.params.heave.d_lin_hat0, |m, v| m.autopilot.params.heave.d_lin_hat0 = v),
+        V::real_parameter("d_lin_N_hat0", 118, Some("kg.m2/s"), "Initial linear yaw damping estimate (extended regressor)", |m| m.autopilot.params.yaw.d_lin_hat0, |m, v| m.autopilot.params.yaw.d_lin_hat0 = v),
+        V::real_parameter("W_minus_B_hat0", 119, Some("N"), "Initial weight-minus-buoyancy estimate (extended regressor)", |m| m.autopilot.params.heave.w_minus_b_hat0, |m, v| m.autopilot.params.heave.w_minus_b_hat0 = v),
         // --- the estimation law (docs/model.md, "Estimation") ---
-        V::string_parameter(ADAPTATION_LAW, 150, "Adaptation law: gradient (the paper's eq. 5), composite (Slotine-Li, least squares) or concurrent (Chowdhary-Johnson, history stack)", |m| m.autopilot.config.estimation.law.name().to_string(), |m, s| m.autopilot.config.set_law(s).map_err(AutopilotError::from)),
-        V::boolean_parameter("extended_regressor", 151, "Estimate linear damping in each DOF and W-B in heave too (the plant's structure)", |m| m.autopilot.config.estimation.extended_regressor, |m, v| m.autopilot.config.estimation.extended_regressor = v),
-        V::boolean_parameter("projection", 152, "Keep every estimate within its bounds *_hat_min, *_hat_max", |m| m.autopilot.config.estimation.projection, |m, v| m.autopilot.config.estimation.projection = v),
-        V::real_parameter("filter_time_constant", 153, Some("s"), "Time constant of the regressor's low-pass filter (0: none)", |m| m.autopilot.config.estimation.filter_time_constant, |m, v| m.autopilot.config.estimation.filter_time_constant = v),
-        V::real_parameter("forgetting_rate", 154, Some("1/s"), "Rate lambda_0 of the bounded-gain forgetting (composite)", |m| m.autopilot.config.estimation.forgetting_rate, |m, v| m.autopilot.config.estimation.forgetting_rate = v),
-        V::integer_parameter("history_size", 155, "Points of the history stack (concurrent)", |m| m.autopilot.config.estimation.history_size.min(i32::MAX as usize) as i32, |m, v| m.autopilot.config.estimation.history_size = v.max(0) as usize),
-        V::real_parameter("kappa_X", 156, Some("s/kg"), "Surge weight of the prediction error (composite, concurrent)", |m| m.autopilot.config.surge.kappa, |m, v| m.autopilot.config.surge.kappa = v),
-        V::real_parameter("kappa_Z", 157, Some("s/kg"), "Heave weight of the prediction error (composite, concurrent)", |m| m.autopilot.config.heave.kappa, |m, v| m.autopilot.config.heave.kappa = v),
-        V::real_parameter("kappa_N", 158, Some("s/(kg.m2)"), "Yaw weight of the prediction error (composite, concurrent)", |m| m.autopilot.config.yaw.kappa, |m, v| m.autopilot.config.yaw.kappa = v),
+        V::string_parameter(ADAPTATION_LAW, 150, "Adaptation law: gradient (the paper's eq. 5), composite (Slotine-Li, least squares) or concurrent (Chowdhary-Johnson, history stack)", |m| m.autopilot.params.estimation.law.name().to_string(), |m, s| m.autopilot.params.set_law(s).map_err(AutopilotError::from)),
+        V::boolean_parameter("extended_regressor", 151, "Estimate linear damping in each DOF and W-B in heave too (the plant's structure)", |m| m.autopilot.params.estimation.extended_regressor, |m, v| m.autopilot.params.estimation.extended_regressor = v),
+        V::boolean_parameter("projection", 152, "Keep every estimate within its bounds *_hat_min, *_hat_max", |m| m.autopilot.params.estimation.projection, |m, v| m.autopilot.params.estimation.projection = v),
+        V::real_parameter("filter_time_constant", 153, Some("s"), "Time constant of the regressor's low-pass filter (0: none)", |m| m.autopilot.params.estimation.filter_time_constant, |m, v| m.autopilot.params.estimation.filter_time_constant = v),
+        V::real_parameter("forgetting_rate", 154, Some("1/s"), "Rate lambda_0 of the bounded-gain forgetting (composite)", |m| m.autopilot.params.estimation.forgetting_rate, |m, v| m.autopilot.params.estimation.forgetting_rate = v),
+        V::integer_parameter("history_size", 155, "Points of the history stack (concurrent)", |m| m.autopilot.params.estimation.history_size.min(i32::MAX as usize) as i32, |m, v| m.autopilot.params.estimation.history_size = v.max(0) as usize),
+        V::real_parameter("kappa_X", 156, Some("s/kg"), "Surge weight of the prediction error (composite, concurrent)", |m| m.autopilot.params.surge.kappa, |m, v| m.autopilot.params.surge.kappa = v),
+        V::real_parameter("kappa_Z", 157, Some("s/kg"), "Heave weight of the prediction error (composite, concurrent)", |m| m.autopilot.params.heave.kappa, |m, v| m.autopilot.params.heave.kappa = v),
+        V::real_parameter("kappa_N", 158, Some("s/(kg.m2)"), "Yaw weight of the prediction error (composite, concurrent)", |m| m.autopilot.params.yaw.kappa, |m, v| m.autopilot.params.yaw.kappa = v),
         // --- bounds of the projection ---
         bound!("m_x_hat", 160, "kg", surge, 0, min),
         bound!("m_x_hat", 161, "kg", surge, 0, max),
@@ -176,18 +177,18 @@ impl Interface for MracAutopilotFmu {
         bound!("W_minus_B_hat", 178, "N", heave, 3, min),
         bound!("W_minus_B_hat", 179, "N", heave, 3, max),
         // --- guidance ---
-        V::real_parameter("speed", 120, Some("m/s"), "Cruise speed U of the translation LSPB", |m| m.autopilot.config.guidance.speed, |m, v| m.autopilot.config.guidance.speed = v),
-        V::real_parameter("accel", 121, Some("m/s2"), "Acceleration A of the translation LSPB", |m| m.autopilot.config.guidance.accel, |m, v| m.autopilot.config.guidance.accel = v),
-        V::real_parameter("turn_rate", 122, Some("rad/s"), "Cruise rate R of the turn LSPB", |m| m.autopilot.config.guidance.turn_rate, |m, v| m.autopilot.config.guidance.turn_rate = v),
-        V::real_parameter("turn_accel", 123, Some("rad/s2"), "Acceleration α of the turn LSPB", |m| m.autopilot.config.guidance.turn_accel, |m, v| m.autopilot.config.guidance.turn_accel = v),
-        V::real_parameter("acceptance_radius", 124, Some("m"), "Radius of the acceptance sphere around a way-point", |m| m.autopilot.config.guidance.acceptance_radius, |m, v| m.autopilot.config.guidance.acceptance_radius = v),
-        V::real_parameter("lookahead", 125, Some("m"), "Line-of-sight look-ahead distance Δ", |m| m.autopilot.config.guidance.lookahead, |m, v| m.autopilot.config.guidance.lookahead = v),
-        V::string_parameter("waypoints", 130, "Way-points \"x,y,z; x,y,z; ...\" in NED metres; the first is the start", |m| m.autopilot.config.waypoints_text.clone(), |m, s| m.autopilot.config.set_waypoints(s).map_err(AutopilotError::from)),
+        V::real_parameter("speed", 120, Some("m/s"), "Cruise speed U of the translation LSPB", |m| m.autopilot.params.guidance.speed, |m, v| m.autopilot.params.guidance.speed = v),
+        V::real_parameter("accel", 121, Some("m/s2"), "Acceleration A of the translation LSPB", |m| m.autopilot.params.guidance.accel, |m, v| m.autopilot.params.guidance.accel = v),
+        V::real_parameter("turn_rate", 122, Some("rad/s"), "Cruise rate R of the turn LSPB", |m| m.autopilot.params.guidance.turn_rate, |m, v| m.autopilot.params.guidance.turn_rate = v),
+        V::real_parameter("turn_accel", 123, Some("rad/s2"), "Acceleration α of the turn LSPB", |m| m.autopilot.params.guidance.turn_accel, |m, v| m.autopilot.params.guidance.turn_accel = v),
+        V::real_parameter("acceptance_radius", 124, Some("m"), "Radius of the acceptance sphere around a way-point", |m| m.autopilot.params.guidance.acceptance_radius, |m, v| m.autopilot.params.guidance.acceptance_radius = v),
+        V::real_parameter("lookahead", 125, Some("m"), "Line-of-sight look-ahead distance Δ", |m| m.autopilot.params.guidance.lookahead, |m, v| m.autopilot.params.guidance.lookahead = v),
+        V::string_parameter("waypoints", 130, "Way-points \"x,y,z; x,y,z; ...\" in NED metres; the first is the start", |m| m.autopilot.params.waypoints_text.clone(), |m, s| m.autopilot.params.set_waypoints(s).map_err(AutopilotError::from)),
         // --- actuator limits (off by default) ---
-        V::boolean_parameter("actuator_limits", 140, "Saturate |tau| at tau_max per DOF", |m| m.autopilot.config.actuator_limits, |m, v| m.autopilot.config.actuator_limits = v),
-        V::real_parameter("tau_max_X", 141, Some("N"), "Surge force limit", |m| m.autopilot.config.surge.tau_max, |m, v| m.autopilot.config.surge.tau_max = v),
-        V::real_parameter("tau_max_Z", 142, Some("N"), "Heave force limit", |m| m.autopilot.config.heave.tau_max, |m, v| m.autopilot.config.heave.tau_max = v),
-        V::real_parameter("tau_max_N", 143, Some("N.m"), "Yaw moment limit", |m| m.autopilot.config.yaw.tau_max, |m, v| m.autopilot.config.yaw.tau_max = v),
+        V::boolean_parameter("actuator_limits", 140, "Saturate |tau| at tau_max per DOF", |m| m.autopilot.params.actuator_limits, |m, v| m.autopilot.params.actuator_limits = v),
+        V::real_parameter("tau_max_X", 141, Some("N"), "Surge force limit", |m| m.autopilot.params.surge.tau_max, |m, v| m.autopilot.params.surge.tau_max = v),
+        V::real_parameter("tau_max_Z", 142, Some("N"), "Heave force limit", |m| m.autopilot.params.heave.tau_max, |m, v| m.autopilot.params.heave.tau_max = v),
+        V::real_parameter("tau_max_N", 143, Some("N.m"), "Yaw moment limit", |m| m.autopilot.params.yaw.tau_max, |m, v| m.autopilot.params.yaw.tau_max = v),
     ];
 
     /// OSP-IS groups: the measured η and ν in, each as the plant writes
@@ -205,11 +206,16 @@ impl Interface for MracAutopilotFmu {
     ];
 }
 
-/// Why the autopilot refused a call.
+/// Why the autopilot refused a call: a parameter (the way-point string
+/// and the law's name are parameters too), or a step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AutopilotError {
     #[error(transparent)]
-    Config(#[from] crate::config::ConfigError),
+    Parameter(#[from] ParamError),
+    #[error(transparent)]
+    Waypoints(#[from] WaypointError),
+    #[error(transparent)]
+    Law(#[from] UnknownLaw),
     /// A step without the command of its communication point (the layer
     /// computes it before every step; this is a guard).
     #[error("no command computed at t = {t} s")]
@@ -228,8 +234,8 @@ impl FmuModel for MracAutopilotFmu {
     ];
 
     fn exit_initialization(&mut self, _start_time: f64) -> Result<(), AutopilotError> {
-        self.autopilot.config.validate()?;
-        self.autopilot = Autopilot::new(self.autopilot.config.clone());
+        self.autopilot.params.validate()?;
+        self.autopilot = Autopilot::new(self.autopilot.params.clone());
         self.initialized = true;
         Ok(())
     }
@@ -237,11 +243,11 @@ impl FmuModel for MracAutopilotFmu {
     fn update_outputs(&mut self, t: f64, events: &mut Events) -> Result<(), AutopilotError> {
         if !self.initialized {
             // parameters may still change; outputs are shown only for a
-            // valid configuration (exit initialization names a bad one)
-            if self.autopilot.config.validate().is_err() {
+            // valid set of parameters (exit initialization names a bad one)
+            if self.autopilot.params.validate().is_err() {
                 return Ok(());
             }
-            self.autopilot = Autopilot::new(self.autopilot.config.clone());
+            self.autopilot = Autopilot::new(self.autopilot.params.clone());
         }
         let mut switched = Vec::new();
         self.cmd = Some(self.autopilot.command(t, &self.meas, &mut switched));
@@ -256,7 +262,7 @@ impl FmuModel for MracAutopilotFmu {
         // the others the state they carry too
         let (started, estimates) = (ap.started, [ap.surge.est.p, ap.heave.est.p, ap.yaw.est.p]);
         let carried =
-            (ap.config.estimation.law != Law::Gradient).then(|| (ap.surge.clone(), ap.heave.clone(), ap.yaw.clone()));
+            (ap.params.estimation.law != Law::Gradient).then(|| (ap.surge.clone(), ap.heave.clone(), ap.yaw.clone()));
         ap.step(&cmd, h);
         if let Some(i) = ap.estimates().iter().position(|p| !p.is_finite()) {
             // keep the last consistent estimates

@@ -3,9 +3,9 @@
 //! line-of-sight term corrects the heading; a segment ends when its
 //! reference has arrived and the vehicle is inside the acceptance sphere.
 
-use crate::config::GuidanceParams;
 use crate::control::wrap;
 use crate::lspb::Lspb;
+use crate::params::GuidanceParams;
 use crate::Vector3;
 use serde::{Deserialize, Serialize};
 

@@ -12,14 +12,15 @@
 //! * [`estimation`]: the adaptation laws (eq. 5, composite, concurrent
 //!   learning), the regressor options and the projection;
 //! * [`control`]: one adaptive controller per DOF (eq. 4, 5);
-//! * [`config`]: gains, initial estimates, guidance numbers (Appendix A);
+//! * [`params`]: gains, initial estimates, guidance numbers (Appendix A),
+//!   and their check ([`ParamError`]);
 //! * [`guidance`]: turn-then-translate segments, line of sight, switching;
 //! * [`autopilot`]: guidance and control together, sampled at t_k;
-//! * [`fmu`]: the FMU variable table (no FFI: `cdylib/` exports it).
+//! * [`fmu`]: the FMU variable table and [`AutopilotError`] (no FFI:
+//!   `cdylib/` exports it).
 #![forbid(unsafe_code)]
 
 pub mod autopilot;
-pub mod config;
 pub mod control;
 pub mod dof;
 pub mod estimation;
@@ -27,10 +28,12 @@ pub mod fmu;
 pub mod guidance;
 pub mod lspb;
 pub mod names;
+pub mod params;
 pub mod waypoints;
 
 pub use autopilot::{Autopilot, Command, Measurement};
-pub use config::AutopilotConfig;
+pub use fmu::AutopilotError;
+pub use params::{AutopilotParams, ParamError};
 
 pub type Vector3 = nalgebra::Vector3<f64>;
 pub type Vector6 = nalgebra::Vector6<f64>;

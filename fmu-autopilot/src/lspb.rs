@@ -28,7 +28,7 @@ pub struct ProfilePoint {
 impl Lspb {
     /// t_m = V/A, t_f = L/V + t_m; where A·t_m² > L the cruise speed is never
     /// reached and the profile is a triangle with t_m = √(L/A), V = A·t_m.
-    /// `speed` and `accel` must be > 0 (checked by the configuration).
+    /// `speed` and `accel` must be > 0 (checked by `AutopilotParams::validate`).
     pub fn new(length: f64, speed: f64, accel: f64) -> Self {
         let length = length.max(0.0);
         let t_m = speed / accel;

@@ -1,10 +1,18 @@
 //! The names of the autopilot's variables that the rest of the project
-//! reads (the master's summary, figures and campaign tables): the one place
-//! each is spelled, below every other module (`fmu.rs` re-exports them).
+//! reads (the master's summary, figures and campaign tables): each is
+//! spelled here once, below every other module; `fmu.rs` builds its table
+//! from these constants (and re-exports them), and the master uses them.
 
 /// The commands τ_X, τ_Z, τ_N (eq. 4), by FMU name: the names the
 /// application's summary, plots and campaign tables use.
 pub const COMMANDS: [&str; 3] = ["tau_X", "tau_Z", "tau_N"];
+/// The reference [x_d y_d z_d ψ_d] the guidance gives: four outputs, next
+/// to one another in this order.
+pub const REFERENCE: [&str; 4] = ["x_d", "y_d", "z_d", "psi_d"];
+/// The index (from 0) of the way-point being approached.
+pub const WAYPOINT_INDEX: &str = "waypoint_index";
+/// True once the last way-point is reached: the paper mission's stop condition.
+pub const MISSION_COMPLETE: &str = "mission_complete";
 /// The estimates, by FMU name: the paper's six p̂ = [m_x d_x m_z d_z m_N
 /// d_N] (eq. 5), then the four of the extended regressor, the linear
 /// damping of each DOF and W − B (0 with the paper's regressor, which

@@ -2,9 +2,9 @@
 //! (eq. 7 plant), in continuous time: RK4 over (position, velocity, m̂, d̂)
 //! with the controller and the update law evaluated at every stage.
 
-use fmu_autopilot::config::{AutopilotConfig, DofGains};
 use fmu_autopilot::control::{DofController, DofError};
 use fmu_autopilot::lspb::Lspb;
+use fmu_autopilot::params::{AutopilotParams, DofGains};
 
 /// (position, velocity, m̂, d̂)
 type X = [f64; 4];
@@ -76,7 +76,7 @@ impl Loop {
 }
 
 fn surge_loop(m_hat0: f64, d_hat0: f64, gamma: f64) -> Loop {
-    let mut gains = AutopilotConfig::default().surge;
+    let mut gains = AutopilotParams::default().surge;
     gains.m_hat0 = m_hat0;
     gains.d_hat0 = d_hat0;
     gains.gamma = gamma;
@@ -88,9 +88,9 @@ fn surge_loop(m_hat0: f64, d_hat0: f64, gamma: f64) -> Loop {
 #[test]
 fn with_true_parameters_and_zero_initial_error_tracking_stays_at_round_off() {
     for (gains, m, d) in [
-        (AutopilotConfig::default().surge, 49.5, 5.92),
-        (AutopilotConfig::default().heave, 104.0, 2.58),
-        (AutopilotConfig::default().yaw, 18.9, 10.0),
+        (AutopilotParams::default().surge, 49.5, 5.92),
+        (AutopilotParams::default().heave, 104.0, 2.58),
+        (AutopilotParams::default().yaw, 18.9, 10.0),
     ] {
         let lp = Loop { gains, m, d, reference: Reference::Sine(10.0, 0.05) };
         let h = 0.01;

@@ -4,10 +4,10 @@
 //! projection, and the FMU state holding everything the laws carry.
 
 use fmi_export::instance::{Instance, LogSink, Status};
-use fmu_autopilot::config::AutopilotConfig;
 use fmu_autopilot::control::{DofController, DofError};
 use fmu_autopilot::estimation::{composite::Gain, projection, regressor, EstimationConfig, Law, Sample};
 use fmu_autopilot::fmu::{MracAutopilotFmu, ESTIMATES};
+use fmu_autopilot::params::AutopilotParams;
 use fmu_autopilot::{Autopilot, Measurement};
 use fmu_plant::{Plant, PlantParams, Vector3, Vector6};
 use model_description::{Access, Interface};
@@ -46,7 +46,7 @@ struct Run {
 /// (H = 0.01 s); `current` from `current_at` on.
 fn fly(
     plant: PlantParams,
-    config: AutopilotConfig,
+    config: AutopilotParams,
     stop: f64,
     current: (f64, Vector3),
     mut each: impl FnMut(&Autopilot),
@@ -73,8 +73,8 @@ fn fly(
     Run { completed: ap.mission_complete(), estimates: ap.estimates(), tracking_rms: (sq / n as f64).sqrt() }
 }
 
-fn config(law: Law, extended: bool) -> AutopilotConfig {
-    let mut c = AutopilotConfig::default();
+fn config(law: Law, extended: bool) -> AutopilotParams {
+    let mut c = AutopilotParams::default();
     c.set_waypoints(SHORT).unwrap();
     c.estimation.law = law;
     c.estimation.extended_regressor = extended;
@@ -131,7 +131,7 @@ fn the_discrete_regressor_is_exact_on_the_sampled_plant() {
 
 #[test]
 fn the_paper_law_is_eq_5_bit_for_bit() {
-    let gains = AutopilotConfig::default().surge;
+    let gains = AutopilotParams::default().surge;
     let mut c = DofController::with_estimates(gains, 30.0, 4.0);
     let out = c.command(DofError { e1: 0.3, v: 0.7, v_d: 0.9, a_d: 0.1, upright: 1.0 }, false);
     let (m, d) = (c.m_hat(), c.d_hat());
@@ -334,7 +334,7 @@ fn the_extended_regressor_adds_linear_damping_and_the_restoring_term_to_the_comm
     // heave, where the extended regressor has all four entries: against
     // τ = m̂·u̇_r + d̂·|v|·u_r + d̂_l·u_r − (W−B̂)·cos θ cos φ − K_D·s
     // (docs/model.md, "The per-DOF model and the regressor options"), written out
-    let gains = AutopilotConfig::default().heave;
+    let gains = AutopilotParams::default().heave;
     let cfg = EstimationConfig { extended_regressor: true, ..Default::default() };
     let mut c = DofController::new(gains, &cfg, true);
     let (m, d, d_l, wb) = (70.0, 3.0, 11.0, -4.0);
@@ -363,7 +363,7 @@ fn the_extended_regressor_adds_linear_damping_and_the_restoring_term_to_the_comm
 
 #[test]
 fn actuator_limits_saturate_both_ways_and_leave_a_small_command_alone() {
-    let mut gains = AutopilotConfig::default().surge;
+    let mut gains = AutopilotParams::default().surge;
     gains.tau_max = 5.0;
     let c = DofController::with_estimates(gains, 30.0, 4.0);
     let small = DofError { e1: 0.01, v: 0.0, v_d: 0.0, a_d: 0.0, upright: 0.0 };

@@ -6,20 +6,20 @@
 //! away from 0. The missions of `estimation.rs` check that the laws
 //! converge; these check that each formula is the one written.
 
-use fmu_autopilot::config::AutopilotConfig;
 use fmu_autopilot::dof::{DofGains, DofOutput};
 use fmu_autopilot::estimation::concurrent::Stack;
 use fmu_autopilot::estimation::{
     composite, concurrent, eigenvalues, projection, regressor, symmetric_eigen, upright, EstimationConfig, Estimator,
     Filter, Law, Params, Sample, StepInput,
 };
+use fmu_autopilot::params::AutopilotParams;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= 1e-12 * (1.0 + b.abs())
 }
 
 fn gains() -> DofGains {
-    AutopilotConfig::default().surge
+    AutopilotParams::default().surge
 }
 
 /// An estimator of 2 entries at `p`, no previous sample.

@@ -113,8 +113,8 @@ fn a_diverging_step_keeps_the_whole_state_of_every_law() {
     use fmi_export::{Events, FmuModel};
     for law in ["gradient", "composite", "concurrent"] {
         let mut m = MracAutopilotFmu::default();
-        m.autopilot.config.set_law(law).unwrap();
-        m.autopilot.config.surge.gamma = 1e10;
+        m.autopilot.params.set_law(law).unwrap();
+        m.autopilot.params.surge.gamma = 1e10;
         m.exit_initialization(0.0).unwrap();
         m.meas.eta[0] = 2.0;
         m.meas.nu[0] = 0.5;

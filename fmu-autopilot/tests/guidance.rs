@@ -1,13 +1,13 @@
 //! Guidance: turn then translate, line of sight, switching, the mission.
 
-use fmu_autopilot::config::AutopilotConfig;
 use fmu_autopilot::control::wrap;
 use fmu_autopilot::guidance::Guidance;
+use fmu_autopilot::params::AutopilotParams;
 use fmu_autopilot::{waypoints, Autopilot, Measurement, Vector3, Vector6};
 use std::f64::consts::PI;
 
 fn guidance(points: &str, psi0: f64) -> Guidance {
-    let c = AutopilotConfig::default();
+    let c = AutopilotParams::default();
     Guidance::new(c.guidance, waypoints::parse(points).unwrap(), 0.0, psi0)
 }
 
@@ -81,7 +81,7 @@ fn switching_happens_only_inside_the_acceptance_sphere() {
 #[test]
 fn the_paper_mission_completes_with_every_waypoint_in_order() {
     let mut plant = fmu_plant::Plant::default();
-    let mut ap = Autopilot::new(AutopilotConfig::default());
+    let mut ap = Autopilot::new(AutopilotParams::default());
     let points = waypoints::parse(waypoints::PAPER_MISSION).unwrap();
     let h = 0.01;
     let mut reached = Vec::new();
@@ -113,7 +113,7 @@ fn the_paper_mission_completes_with_every_waypoint_in_order() {
 #[test]
 fn actuator_limits_saturate_the_commands_when_switched_on() {
     let run = |limits: bool| {
-        let mut config = AutopilotConfig { actuator_limits: limits, ..Default::default() };
+        let mut config = AutopilotParams { actuator_limits: limits, ..Default::default() };
         config.surge.tau_max = 3.0;
         config.heave.tau_max = 2.0;
         config.yaw.tau_max = 0.5;
@@ -137,7 +137,7 @@ fn actuator_limits_saturate_the_commands_when_switched_on() {
     let limited = run(true);
     assert!(free[0] > 3.0 && free[1] > 2.0 && free[2] > 0.5, "the limits bind: {free:?}");
     assert!(limited[0] <= 3.0 && limited[1] <= 2.0 && limited[2] <= 0.5, "{limited:?}");
-    let mut c = AutopilotConfig { actuator_limits: true, ..Default::default() };
+    let mut c = AutopilotParams { actuator_limits: true, ..Default::default() };
     c.yaw.tau_max = 0.0;
     assert!(c.validate().unwrap_err().to_string().contains("tau_max_N"));
 }
@@ -172,7 +172,7 @@ fn a_vertical_leg_has_a_finite_reference() {
 
 #[test]
 fn a_segment_of_length_zero_holds_its_point() {
-    let c = AutopilotConfig::default();
+    let c = AutopilotParams::default();
     let p = Vector3::new(1.0, 2.0, 5.0);
     let g = Guidance::new(c.guidance, vec![p, p], 0.0, 0.0);
     let r = g.reference(g.segment.duration() + 1.0, &p);
@@ -194,7 +194,7 @@ fn the_acceptance_sphere_includes_its_surface() {
 /// than once while initializing).
 #[test]
 fn the_guidance_starts_from_the_heading_of_the_last_command_before_the_first_step() {
-    let mut ap = Autopilot::new(AutopilotConfig::default());
+    let mut ap = Autopilot::new(AutopilotParams::default());
     let mut events = Vec::new();
     let at = |psi: f64| Measurement { eta: Vector6::new(0.0, 0.0, 0.0, 0.0, 0.0, psi), nu: Vector6::zeros() };
     ap.command(0.0, &at(0.0), &mut events);

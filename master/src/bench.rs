@@ -18,7 +18,7 @@
 use crate::record::NoRecord;
 use crate::system::System;
 use anyhow::Result;
-use fmu_autopilot::AutopilotConfig;
+use fmu_autopilot::AutopilotParams;
 use fmu_plant::PlantParams;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -69,7 +69,7 @@ pub fn main(args: Args) -> Result<()> {
 
         let t2 = Instant::now();
         let (_, t_end) =
-            crate::direct::run(PlantParams::default(), AutopilotConfig::default(), sys.step, sys.stop_time, |_| {});
+            crate::direct::run(PlantParams::default(), AutopilotParams::default(), sys.step, sys.stop_time, |_| {});
         let m = (t_end / sys.step).round() as usize;
         direct_ns.push(t2.elapsed().as_secs_f64() * 1e9 / m as f64);
         steps = ended.steps;

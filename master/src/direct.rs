@@ -4,7 +4,7 @@
 //! (each FMU's time after a step is t_k + H, as the FMI layer keeps it).
 
 use fmu_autopilot::fmu::{MracAutopilotFmu, ESTIMATES};
-use fmu_autopilot::{Autopilot, AutopilotConfig, Measurement};
+use fmu_autopilot::{Autopilot, AutopilotParams, Measurement};
 use fmu_plant::fmu::GannetPlantFmu;
 use fmu_plant::{Plant, PlantParams, Vector3, Vector6};
 use model_description::{Causality, Interface};
@@ -14,7 +14,7 @@ use model_description::{Causality, Interface};
 /// complete.
 pub fn run(
     plant: PlantParams,
-    config: AutopilotConfig,
+    config: AutopilotParams,
     h: f64,
     stop_time: f64,
     mut record: impl FnMut(&[f64]),

@@ -12,9 +12,9 @@
 //! combination of parameters, its eigenvector that combination.
 
 use crate::record::Trace;
-use fmu_autopilot::config::{NOMINAL, NOMINAL_EXTENDED};
 use fmu_autopilot::estimation::{regressor, solve, symmetric_eigen, upright, Filter, Params, Sample, N};
 use fmu_autopilot::fmu::{COMMANDS, DOF_ESTIMATES, ESTIMATED_PLANT_PARAMETERS, ESTIMATES, EXTENDED_ESTIMATES};
+use fmu_autopilot::params::{NOMINAL, NOMINAL_EXTENDED};
 use serde::Serialize;
 use std::collections::BTreeMap;
 

@@ -1,12 +1,13 @@
 //! Everything the user can set: gains and initial estimates (Appendix A,
 //! section IV), the estimation law and its gains, guidance numbers, the
-//! way-points, actuator limits.
+//! way-points, actuator limits; and their check before the run, each
+//! error naming the FMU parameter at fault.
 
 pub use crate::dof::DofGains;
 use crate::dof::{LINEAR, MASS, RESTORING};
-use crate::estimation::{EstimationConfig, Law};
+use crate::estimation::{EstimationConfig, Law, UnknownLaw};
 use crate::names::{DOF_ESTIMATES, ESTIMATES};
-use crate::waypoints;
+use crate::waypoints::{self, WaypointError};
 use crate::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -26,7 +27,7 @@ pub struct GuidanceParams {
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct AutopilotConfig {
+pub struct AutopilotParams {
     pub surge: DofGains,
     pub heave: DofGains,
     pub yaw: DofGains,
@@ -50,7 +51,7 @@ pub const KAPPA: [f64; 3] = [1.0e10, 1.0e10, 1.0e10];
 /// |W − B| bound by default (N).
 pub const W_MINUS_B_BOUND: f64 = 50.0;
 
-impl Default for AutopilotConfig {
+impl Default for AutopilotParams {
     /// Appendix A gains (entries 1, 3, 6 of its 6-vectors), estimates at
     /// half the nominal values, the paper mission.
     fn default() -> Self {
@@ -70,7 +71,7 @@ impl Default for AutopilotConfig {
             upper: [10.0 * m, 10.0 * d, 10.0 * d_lin, W_MINUS_B_BOUND],
         };
         let [dl_x, dl_z, dl_n, wb] = NOMINAL_EXTENDED;
-        AutopilotConfig {
+        AutopilotParams {
             surge: dof(50.0, 2.0, 0.01, NOMINAL[0], NOMINAL[1], dl_x, 0.0, KAPPA[0], 100.0),
             heave: dof(40.0, 20.0, 0.005, NOMINAL[2], NOMINAL[3], dl_z, wb, KAPPA[1], 100.0),
             yaw: dof(20.0, 5.0, 0.005, NOMINAL[4], NOMINAL[5], dl_n, 0.0, KAPPA[2], 20.0),
@@ -90,40 +91,37 @@ impl Default for AutopilotConfig {
     }
 }
 
-/// A configuration the autopilot cannot fly, naming the FMU parameter.
+/// A parameter the autopilot cannot fly with: its name as the FMU names it
+/// (`K_D_X`, `m_x_hat_min`, ...), its value, the rule it breaks.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum ConfigError {
-    #[error("parameter {name} = {value} {rule}")]
-    Parameter { name: String, value: f64, rule: String },
-    #[error("parameters {name}_min = {lo} and {name}_max = {hi} must be finite with {name}_min < {name}_max")]
-    Bounds { name: &'static str, lo: f64, hi: f64 },
-    #[error(transparent)]
-    Waypoints(#[from] crate::waypoints::WaypointError),
-    #[error(transparent)]
-    Law(#[from] crate::estimation::UnknownLaw),
+#[error("parameter {name} = {value} {rule}")]
+pub struct ParamError {
+    pub name: String,
+    pub value: f64,
+    pub rule: String,
 }
 
-/// `parameter name = value rule`.
-fn bad(name: impl Into<String>, value: f64, rule: impl Into<String>) -> Result<(), ConfigError> {
-    Err(ConfigError::Parameter { name: name.into(), value, rule: rule.into() })
+/// `Err(parameter name = value rule)`.
+fn bad(name: impl Into<String>, value: f64, rule: impl Into<String>) -> Result<(), ParamError> {
+    Err(ParamError { name: name.into(), value, rule: rule.into() })
 }
 
-impl AutopilotConfig {
+impl AutopilotParams {
     /// Set the way-points from their text; refused text leaves them as they were.
-    pub fn set_waypoints(&mut self, text: &str) -> Result<(), ConfigError> {
+    pub fn set_waypoints(&mut self, text: &str) -> Result<(), WaypointError> {
         self.waypoints = waypoints::parse(text)?;
         self.waypoints_text = text.to_string();
         Ok(())
     }
 
     /// Set the law from its name; a refused name keeps the law.
-    pub fn set_law(&mut self, name: &str) -> Result<(), ConfigError> {
+    pub fn set_law(&mut self, name: &str) -> Result<(), UnknownLaw> {
         self.estimation.law = Law::parse(name)?;
         Ok(())
     }
 
     /// Refuse what the law cannot use; errors name the FMU parameter.
-    pub fn validate(&self) -> Result<(), ConfigError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         let positive = |name: &str, v: f64| if v > 0.0 && v.is_finite() { Ok(()) } else { bad(name, v, "must be > 0") };
         for (label, g) in [("X", &self.surge), ("Z", &self.heave), ("N", &self.yaw)] {
             positive(&format!("K_D_{label}"), g.k_d)?;
@@ -186,7 +184,7 @@ impl AutopilotConfig {
 
     /// The estimation numbers of one DOF: κ, the extended initial
     /// estimates, the bounds (and, under projection, p̂(0) within them).
-    fn validate_estimation(&self, label: &str, g: &DofGains) -> Result<(), ConfigError> {
+    fn validate_estimation(&self, label: &str, g: &DofGains) -> Result<(), ParamError> {
         if !(g.kappa >= 0.0 && g.kappa.is_finite()) {
             return bad(format!("kappa_{label}"), g.kappa, "must be >= 0");
         }
@@ -208,7 +206,7 @@ impl AutopilotConfig {
             let Some(name) = name else { continue };
             let (lo, hi) = (g.lower[i], g.upper[i]);
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return Err(ConfigError::Bounds { name, lo, hi });
+                return bad(format!("{name}_min"), lo, format!("must be finite and below {name}_max = {hi}"));
             }
             if i == MASS && lo <= 0.0 {
                 return bad(format!("{name}_min"), lo, "must be > 0: projection keeps the inertia estimate positive");

@@ -1,6 +1,6 @@
 //! Way-point strings and parameter checks: errors name the fault.
 
-use fmu_autopilot::config::{AutopilotConfig, ConfigError};
+use fmu_autopilot::params::{AutopilotParams, ParamError};
 use fmu_autopilot::waypoints::{parse, PAPER_MISSION};
 
 fn err(text: &str) -> String {
@@ -43,22 +43,22 @@ fn malformed_strings_name_the_way_point_and_character() {
 }
 
 /// Each change makes `validate` refuse the configuration, naming the parameter.
-type Case = (fn(&mut AutopilotConfig), &'static str);
+type Case = (fn(&mut AutopilotParams), &'static str);
 
 fn refused_naming(cases: &[Case]) {
     for (change, name) in cases {
-        let mut c = AutopilotConfig::default();
+        let mut c = AutopilotParams::default();
         change(&mut c);
         let e = c.validate().unwrap_err();
         // what the user reads names the parameter, a bound's pair too
         assert!(e.to_string().contains(name), "`{e}` should name {name}");
-        assert!(matches!(e, ConfigError::Parameter { .. } | ConfigError::Bounds { .. }), "{e:?}");
+        assert!(e.to_string().starts_with(&format!("parameter {} = ", e.name)), "{e}");
     }
 }
 
 #[test]
 fn parameter_checks_name_the_parameter() {
-    AutopilotConfig::default().validate().unwrap();
+    AutopilotParams::default().validate().unwrap();
     let cases: [Case; 7] = [
         (|c| c.surge.k_d = 0.0, "K_D_X"),
         (|c| c.yaw.lambda = -1.0, "Lambda_N"),
@@ -69,18 +69,18 @@ fn parameter_checks_name_the_parameter() {
         (|c| c.surge.m_hat0 = f64::INFINITY, "m_x_hat0"),
     ];
     refused_naming(&cases);
-    let mut c = AutopilotConfig::default();
+    let mut c = AutopilotParams::default();
     c.set_waypoints("0,0,0; 0,0,1.5").unwrap();
     let e = c.validate().unwrap_err().to_string();
     assert!(e.contains("leg 1") && e.contains("1.5 m"), "{e}");
-    let mut c = AutopilotConfig::default();
+    let mut c = AutopilotParams::default();
     c.heave.gamma = 0.0;
     c.validate().expect("Γ = 0 (no adaptation) is allowed");
 }
 
 #[test]
 fn a_refused_string_keeps_the_previous_way_points() {
-    let mut c = AutopilotConfig::default();
+    let mut c = AutopilotParams::default();
     assert!(c.set_waypoints("1,2").is_err());
     assert_eq!(c.waypoints_text, PAPER_MISSION);
     assert_eq!(c.waypoints.len(), 9);
@@ -126,13 +126,13 @@ fn estimation_parameters_are_checked_and_named() {
     ];
     refused_naming(&cases);
     // bounds are not checked while projection is off, and W − B's only exist in heave
-    let mut c = AutopilotConfig::default();
+    let mut c = AutopilotParams::default();
     c.yaw.lower[0] = 0.0;
     c.validate().expect("no projection: the bounds are not used");
     c.estimation.law = Law::Concurrent;
     c.estimation.history_size = 4;
     c.validate().expect("a stack of 4 holds the estimates of any DOF");
-    let mut c = AutopilotConfig::default();
+    let mut c = AutopilotParams::default();
     let e = c.set_law("least-squares").unwrap_err().to_string();
     assert_eq!(e, "parameter adaptation_law = `least-squares` must be one of gradient, composite, concurrent");
     assert_eq!(c.estimation.law, Law::Gradient, "a refused name keeps the law");
@@ -141,10 +141,9 @@ fn estimation_parameters_are_checked_and_named() {
 }
 
 /// The parameter a refusal names.
-fn refused(c: &AutopilotConfig) -> String {
+fn refused(c: &AutopilotParams) -> String {
     match c.validate() {
-        Err(ConfigError::Parameter { name, .. }) => name,
-        Err(ConfigError::Bounds { name, .. }) => format!("{name} bounds"),
+        Err(ParamError { name, .. }) => name,
         other => panic!("not refused by a parameter: {other:?}"),
     }
 }
@@ -152,7 +151,7 @@ fn refused(c: &AutopilotConfig) -> String {
 #[test]
 fn the_extended_estimates_start_at_half_the_plants_values() {
     // docs/model.md, "The autopilot's parameters": half of 0.09, 0.19, 0.7, −1
-    let c = AutopilotConfig::default();
+    let c = AutopilotParams::default();
     assert_eq!([c.surge.d_lin_hat0, c.heave.d_lin_hat0, c.yaw.d_lin_hat0], [0.045, 0.095, 0.35]);
     assert_eq!(c.heave.w_minus_b_hat0, -0.5, "the vehicle is buoyant: W − B < 0");
     assert_eq!(0.5 * fmu_plant::PlantParams::default().w_minus_b, c.heave.w_minus_b_hat0);
@@ -161,7 +160,7 @@ fn the_extended_estimates_start_at_half_the_plants_values() {
 #[test]
 fn a_refused_initial_estimate_is_named_by_its_dof() {
     for (dof, name) in [(0, "m_x_hat0"), (1, "m_z_hat0"), (2, "m_N_hat0")] {
-        let mut c = AutopilotConfig::default();
+        let mut c = AutopilotParams::default();
         [&mut c.surge, &mut c.heave, &mut c.yaw][dof].m_hat0 = f64::NAN;
         assert_eq!(refused(&c), name);
     }
@@ -169,7 +168,7 @@ fn a_refused_initial_estimate_is_named_by_its_dof() {
 
 #[test]
 fn the_acceptance_spheres_of_the_shortest_leg_may_not_overlap() {
-    let mut c = AutopilotConfig::default();
+    let mut c = AutopilotParams::default();
     c.set_waypoints("0,0,5; 0,0,10; 10,0,10; 10,5,10").unwrap(); // legs 5, 10, 5 m
     c.guidance.acceptance_radius = 2.4;
     assert!(c.validate().is_ok());
@@ -183,7 +182,7 @@ fn the_acceptance_spheres_of_the_shortest_leg_may_not_overlap() {
 #[test]
 fn projection_bounds_are_finite_and_ordered_and_hold_the_estimated_entries_only() {
     let base = || {
-        let mut c = AutopilotConfig::default();
+        let mut c = AutopilotParams::default();
         c.estimation.projection = true;
         c
     };
@@ -191,7 +190,9 @@ fn projection_bounds_are_finite_and_ordered_and_hold_the_estimated_entries_only(
     for (lo, hi) in [(f64::NAN, 10.0), (1.0, f64::INFINITY), (2.0, 2.0)] {
         let mut c = base();
         (c.surge.lower[1], c.surge.upper[1]) = (lo, hi);
-        assert_eq!(refused(&c), "d_x_hat bounds", "[{lo}, {hi}]");
+        assert_eq!(refused(&c), "d_x_hat_min", "[{lo}, {hi}]");
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains(&format!("below d_x_hat_max = {hi}")), "the pair is named: {e}");
     }
     // the paper's regressor estimates m and d only: d_lin_x_hat0 outside its bounds is not used
     let mut c = base();
