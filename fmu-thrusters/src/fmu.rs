@@ -8,7 +8,8 @@
 //! directly; a health change acts at once (a failed thruster stops), so
 //! they depend on the healths.
 
-use crate::geometry::ThrusterError;
+use crate::params::ParamError;
+use crate::thrusters::HealthOutOfRange;
 use crate::{Thrusters, Vector6, N};
 use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
@@ -45,11 +46,16 @@ impl GannetThrustersFmu {
     }
 }
 
-/// The thrust outputs, by FMU name: the names the master's summary and
-/// figures use.
-pub const THRUSTS: [&str; N] = ["thrust_1", "thrust_2", "thrust_3", "thrust_4", "thrust_5"];
-/// The health inputs, by FMU name.
-pub const HEALTH_INPUTS: [&str; N] = ["health_1", "health_2", "health_3", "health_4", "health_5"];
+pub use crate::names::*;
+
+/// Why the thrusters refused a call: a parameter, or a health input.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ThrustersError {
+    #[error(transparent)]
+    Parameter(#[from] ParamError),
+    #[error(transparent)]
+    Health(#[from] HealthOutOfRange),
+}
 
 type V = Variable<GannetThrustersFmu>;
 const NONE: Deps = Deps::On(&[]);
@@ -68,7 +74,7 @@ macro_rules! table {
                 V::real_parameter(concat!("e_x_", $k), $vr + 3, None, concat!("Thruster ", $k, ": x of its thrust direction (normalized)"), |m| m.thrusters.params.direction[$i][0], |m, v| m.thrusters.params.direction[$i][0] = v),
                 V::real_parameter(concat!("e_y_", $k), $vr + 4, None, concat!("Thruster ", $k, ": y of its thrust direction"), |m| m.thrusters.params.direction[$i][1], |m, v| m.thrusters.params.direction[$i][1] = v),
                 V::real_parameter(concat!("e_z_", $k), $vr + 5, None, concat!("Thruster ", $k, ": z of its thrust direction"), |m| m.thrusters.params.direction[$i][2], |m, v| m.thrusters.params.direction[$i][2] = v),
-                V::real_parameter(concat!("T_max_", $k), $vr + 6, Some("N"), concat!("Thruster ", $k, ": largest thrust when healthy, either way"), |m| m.thrusters.params.t_max[$i], |m, v| m.thrusters.params.t_max[$i] = v),
+                V::real_parameter(T_MAX[$i], $vr + 6, Some("N"), concat!("Thruster ", $k, ": largest thrust when healthy, either way"), |m| m.thrusters.params.t_max[$i], |m, v| m.thrusters.params.t_max[$i] = v),
                 V::real_parameter(concat!("w_", $k), $vr + 7, None, concat!("Thruster ", $k, ": allocation weight (larger: used less)"), |m| m.thrusters.params.weight[$i], |m, v| m.thrusters.params.weight[$i] = v),
             )*
         ]
@@ -76,7 +82,7 @@ macro_rules! table {
 }
 
 impl Interface for GannetThrustersFmu {
-    type Error = ThrusterError;
+    type Error = ThrustersError;
     const INFO: ModelInfo = ModelInfo {
         model_name: "GannetThrusters",
         model_identifier: "GannetThrusters",
@@ -95,11 +101,11 @@ impl Interface for GannetThrustersFmu {
             V::real_input("tau_Z_cmd", 2, Some("N"), "Commanded heave force Z (down positive)", |m| m.tau_cmd[1], |m, v| m.tau_cmd[1] = v),
             V::real_input("tau_M_cmd", 3, Some("N.m"), "Commanded pitch moment M (0 when unconnected)", |m| m.tau_cmd[2], |m, v| m.tau_cmd[2] = v),
             V::real_input("tau_N_cmd", 4, Some("N.m"), "Commanded yaw moment N", |m| m.tau_cmd[3], |m, v| m.tau_cmd[3] = v),
-            V::real_input("health_1", 5, None, "Thruster 1 health: 1 healthy, 0 failed, between: that fraction of T_max_1", |m| m.health[0], |m, v| m.health[0] = v).range(0.0, 1.0),
-            V::real_input("health_2", 6, None, "Thruster 2 health (as health_1)", |m| m.health[1], |m, v| m.health[1] = v).range(0.0, 1.0),
-            V::real_input("health_3", 7, None, "Thruster 3 health (as health_1)", |m| m.health[2], |m, v| m.health[2] = v).range(0.0, 1.0),
-            V::real_input("health_4", 8, None, "Thruster 4 health (as health_1)", |m| m.health[3], |m, v| m.health[3] = v).range(0.0, 1.0),
-            V::real_input("health_5", 9, None, "Thruster 5 health (as health_1)", |m| m.health[4], |m, v| m.health[4] = v).range(0.0, 1.0),
+            V::real_input(HEALTH_INPUTS[0], 5, None, "Thruster 1 health: 1 healthy, 0 failed, between: that fraction of T_max_1", |m| m.health[0], |m, v| m.health[0] = v).range(0.0, 1.0),
+            V::real_input(HEALTH_INPUTS[1], 6, None, "Thruster 2 health (as health_1)", |m| m.health[1], |m, v| m.health[1] = v).range(0.0, 1.0),
+            V::real_input(HEALTH_INPUTS[2], 7, None, "Thruster 3 health (as health_1)", |m| m.health[2], |m, v| m.health[2] = v).range(0.0, 1.0),
+            V::real_input(HEALTH_INPUTS[3], 8, None, "Thruster 4 health (as health_1)", |m| m.health[3], |m, v| m.health[3] = v).range(0.0, 1.0),
+            V::real_input(HEALTH_INPUTS[4], 9, None, "Thruster 5 health (as health_1)", |m| m.health[4], |m, v| m.health[4] = v).range(0.0, 1.0),
             // --- outputs: the delivered τ and the thrusts ---
             V::real_output("tau_X", 10, Some("N"), "Delivered surge force X (body)", |m| m.tau[0]).output_deps(HEALTHS).initial_deps(NONE),
             V::real_output("tau_Y", 11, Some("N"), "Delivered sway force Y (body)", |m| m.tau[1]).output_deps(HEALTHS).initial_deps(NONE),
@@ -107,11 +113,11 @@ impl Interface for GannetThrustersFmu {
             V::real_output("tau_K", 13, Some("N.m"), "Delivered roll moment K", |m| m.tau[3]).output_deps(HEALTHS).initial_deps(NONE),
             V::real_output("tau_M", 14, Some("N.m"), "Delivered pitch moment M", |m| m.tau[4]).output_deps(HEALTHS).initial_deps(NONE),
             V::real_output("tau_N", 15, Some("N.m"), "Delivered yaw moment N", |m| m.tau[5]).output_deps(HEALTHS).initial_deps(NONE),
-            V::real_output(THRUSTS[0], 16, Some("N"), "Thrust of thruster 1", |m| m.thrusters.thrust[0]).output_deps(Deps::On(&["health_1"])).initial_deps(NONE),
-            V::real_output(THRUSTS[1], 17, Some("N"), "Thrust of thruster 2", |m| m.thrusters.thrust[1]).output_deps(Deps::On(&["health_2"])).initial_deps(NONE),
-            V::real_output(THRUSTS[2], 18, Some("N"), "Thrust of thruster 3", |m| m.thrusters.thrust[2]).output_deps(Deps::On(&["health_3"])).initial_deps(NONE),
-            V::real_output(THRUSTS[3], 19, Some("N"), "Thrust of thruster 4", |m| m.thrusters.thrust[3]).output_deps(Deps::On(&["health_4"])).initial_deps(NONE),
-            V::real_output(THRUSTS[4], 20, Some("N"), "Thrust of thruster 5", |m| m.thrusters.thrust[4]).output_deps(Deps::On(&["health_5"])).initial_deps(NONE),
+            V::real_output(THRUSTS[0], 16, Some("N"), "Thrust of thruster 1", |m| m.thrusters.thrust[0]).output_deps(Deps::On(&[HEALTH_INPUTS[0]])).initial_deps(NONE),
+            V::real_output(THRUSTS[1], 17, Some("N"), "Thrust of thruster 2", |m| m.thrusters.thrust[1]).output_deps(Deps::On(&[HEALTH_INPUTS[1]])).initial_deps(NONE),
+            V::real_output(THRUSTS[2], 18, Some("N"), "Thrust of thruster 3", |m| m.thrusters.thrust[2]).output_deps(Deps::On(&[HEALTH_INPUTS[2]])).initial_deps(NONE),
+            V::real_output(THRUSTS[3], 19, Some("N"), "Thrust of thruster 4", |m| m.thrusters.thrust[3]).output_deps(Deps::On(&[HEALTH_INPUTS[3]])).initial_deps(NONE),
+            V::real_output(THRUSTS[4], 20, Some("N"), "Thrust of thruster 5", |m| m.thrusters.thrust[4]).output_deps(Deps::On(&[HEALTH_INPUTS[4]])).initial_deps(NONE),
             // --- the thrust response ---
             V::real_parameter("T_thrust", 160, Some("s"), "Time constant of every thruster's first-order thrust response", |m| m.thrusters.params.time_constant, |m, v| m.thrusters.params.time_constant = v),
         ],
@@ -138,7 +144,7 @@ impl FmuModel for GannetThrustersFmu {
         RealBlock { first_vr: 16, len: 5, get: |m| &m.thrusters.thrust, get_mut: |m| &mut m.thrusters.thrust },
     ];
 
-    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), ThrusterError> {
+    fn exit_initialization(&mut self, _start_time: f64) -> Result<(), ThrustersError> {
         self.thrusters.params.validate()?;
         self.thrusters.reset();
         self.tau = self.thrusters.tau();
@@ -146,14 +152,14 @@ impl FmuModel for GannetThrustersFmu {
     }
 
     /// A health set now acts now: a failed thruster stops at once.
-    fn update_outputs(&mut self, _t: f64, _events: &mut Events) -> Result<(), ThrusterError> {
+    fn update_outputs(&mut self, _t: f64, _events: &mut Events) -> Result<(), ThrustersError> {
         crate::thrusters::check_health(&self.health)?;
         self.thrusters.apply_health(&self.health);
         self.tau = self.thrusters.tau();
         Ok(())
     }
 
-    fn do_step(&mut self, _t: f64, h: f64, _events: &mut Events) -> Result<(), ThrusterError> {
+    fn do_step(&mut self, _t: f64, h: f64, _events: &mut Events) -> Result<(), ThrustersError> {
         let cmd = self.commanded();
         self.thrusters.step(h, &cmd, &self.health)?;
         self.tau = self.thrusters.tau();

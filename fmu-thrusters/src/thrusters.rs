@@ -4,16 +4,27 @@
 //! Ṫ = (T_c − T) / T_thrust, integrated exactly:
 //! T(t + h) = T_c + (T(t) − T_c) e^(−h / T_thrust).
 //! A failed thruster (health 0) gives 0 N at once; a thruster whose health
-//! drops is held within its new limit at once.
+//! drops is held within its new limit at once. A health outside [0, 1] is
+//! refused.
 
 use crate::allocation::allocate;
-use crate::geometry::ThrusterError;
-use crate::{Configuration, ThrusterParams, Vector6, N};
+use crate::names::HEALTH_INPUTS;
+use crate::{Configuration, ThrustersParams, Vector6, N};
 use serde::{Deserialize, Serialize};
+
+/// A health input outside [0, 1], named as the FMU names it (`health_3`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("input {name} = {value} is outside [0, 1]")]
+pub struct HealthOutOfRange {
+    pub name: &'static str,
+    /// The thruster, from 1.
+    pub k: usize,
+    pub value: f64,
+}
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct Thrusters {
-    pub params: ThrusterParams,
+    pub params: ThrustersParams,
     /// The configuration matrix of `params`, set by [`Thrusters::reset`].
     pub b: Configuration,
     /// The thrust each thruster delivers (N).
@@ -21,7 +32,7 @@ pub struct Thrusters {
 }
 
 impl Thrusters {
-    pub fn new(params: ThrusterParams) -> Self {
+    pub fn new(params: ThrustersParams) -> Self {
         let mut t = Thrusters { params, ..Default::default() };
         t.reset();
         t
@@ -49,7 +60,7 @@ impl Thrusters {
     }
 
     /// Advance over a step of `h` seconds with `tau_cmd` and `health` held.
-    pub fn step(&mut self, h: f64, tau_cmd: &Vector6, health: &[f64; N]) -> Result<(), ThrusterError> {
+    pub fn step(&mut self, h: f64, tau_cmd: &Vector6, health: &[f64; N]) -> Result<(), HealthOutOfRange> {
         check_health(health)?;
         let target = self.allocate(tau_cmd, health);
         let decay = (-h / self.params.time_constant).exp();
@@ -81,9 +92,9 @@ fn held(t: f64, limit: f64) -> f64 {
 }
 
 /// Healths are fractions of full thrust: within [0, 1].
-pub fn check_health(health: &[f64; N]) -> Result<(), ThrusterError> {
+pub fn check_health(health: &[f64; N]) -> Result<(), HealthOutOfRange> {
     match health.iter().position(|h| !(0.0..=1.0).contains(h)) {
-        Some(i) => Err(ThrusterError::Health { k: i + 1, value: health[i] }),
+        Some(i) => Err(HealthOutOfRange { name: HEALTH_INPUTS[i], k: i + 1, value: health[i] }),
         None => Ok(()),
     }
 }

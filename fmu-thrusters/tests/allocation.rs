@@ -4,10 +4,10 @@
 //! exactly 0 N, and the first-order thrust response.
 
 use fmu_thrusters::allocation::allocate;
-use fmu_thrusters::{ThrusterParams, Thrusters, Vector6, N};
+use fmu_thrusters::{Thrusters, ThrustersParams, Vector6, N};
 
 fn delivered(t: &[f64; N]) -> Vector6 {
-    ThrusterParams::default().configuration() * nalgebra::SVector::<f64, N>::from(*t)
+    ThrustersParams::default().configuration() * nalgebra::SVector::<f64, N>::from(*t)
 }
 
 fn command(x: f64, z: f64, m: f64, n: f64) -> Vector6 {
@@ -15,11 +15,11 @@ fn command(x: f64, z: f64, m: f64, n: f64) -> Vector6 {
 }
 
 fn thrusts(tau: &Vector6, health: [f64; N]) -> [f64; N] {
-    Thrusters::new(ThrusterParams::default()).allocate(tau, &health)
+    Thrusters::new(ThrustersParams::default()).allocate(tau, &health)
 }
 
 fn within_limits(t: &[f64; N], health: [f64; N]) {
-    let p = ThrusterParams::default();
+    let p = ThrustersParams::default();
     for i in 0..N {
         assert!(t[i].abs() <= health[i] * p.t_max[i], "thruster {} at {} N beyond its limit", i + 1, t[i]);
     }
@@ -27,7 +27,7 @@ fn within_limits(t: &[f64; N], health: [f64; N]) {
 
 #[test]
 fn the_geometry_gives_the_columns_of_the_docs() {
-    let b = ThrusterParams::default().configuration();
+    let b = ThrustersParams::default().configuration();
     // stern thrusters push along x; top and bottom pitch, port and starboard yaw
     assert_eq!(b.row(0).iter().copied().collect::<Vec<_>>(), [1.0, 1.0, 1.0, 1.0, 0.0]);
     assert_eq!(b.row(2).iter().copied().collect::<Vec<_>>(), [0.0, 0.0, 0.0, 0.0, 1.0]);
@@ -80,8 +80,8 @@ fn a_reduced_health_is_a_reduced_limit() {
 
 #[test]
 fn a_huge_command_stays_within_the_limits_and_is_least_squares() {
-    let b = ThrusterParams::default().configuration();
-    let p = ThrusterParams::default();
+    let b = ThrustersParams::default().configuration();
+    let p = ThrustersParams::default();
     for (k, tau) in
         [command(1000.0, -500.0, 30.0, 100.0), command(-70.0, 40.0, -5.0, 3.0), command(85.0, 0.0, 0.0, -2.0)]
             .iter()
@@ -122,13 +122,13 @@ fn an_absurd_command_saturates_in_its_direction() {
 
 #[test]
 fn every_thruster_failed_gives_nothing() {
-    let t = allocate(&ThrusterParams::default().configuration(), &command(10.0, 1.0, 0.0, 0.0), &[0.0; N], &[1.0; N]);
+    let t = allocate(&ThrustersParams::default().configuration(), &command(10.0, 1.0, 0.0, 0.0), &[0.0; N], &[1.0; N]);
     assert_eq!(t, [0.0; N]);
 }
 
 #[test]
 fn the_thrust_follows_its_command_with_the_time_constant() {
-    let mut th = Thrusters::new(ThrusterParams::default());
+    let mut th = Thrusters::new(ThrustersParams::default());
     let tau = command(8.0, 0.0, 0.0, 0.0);
     th.step(0.1, &tau, &[1.0; N]).unwrap();
     let expected = 2.0 * (1.0 - (-1.0f64).exp()); // 2 N each, T_thrust = 0.1 s, one time constant
@@ -140,6 +140,6 @@ fn the_thrust_follows_its_command_with_the_time_constant() {
     th.apply_health(&[0.0, 1.0, 1.0, 1.0, 1.0]);
     assert_eq!(th.thrust[0], 0.0, "a failed thruster stops at once");
     let e = th.step(0.1, &tau, &[1.0, 1.0, 1.5, 1.0, 1.0]).unwrap_err();
-    assert!(matches!(e, fmu_thrusters::geometry::ThrusterError::Health { k: 3, value } if value == 1.5), "{e}");
+    assert!(matches!(e, fmu_thrusters::HealthOutOfRange { k: 3, value, .. } if value == 1.5), "{e}");
     assert_eq!(e.to_string(), "input health_3 = 1.5 is outside [0, 1]");
 }

@@ -10,13 +10,13 @@
 //!   thrust, ≤ 0 on one at its upper limit, ≥ 0 at its lower limit.
 
 use fmu_thrusters::allocation::allocate;
-use fmu_thrusters::{ThrusterParams, Vector6, N};
+use fmu_thrusters::{ThrustersParams, Vector6, N};
 use nalgebra::{SMatrix, SVector};
 
 const WEIGHTS: [f64; N] = [1.0, 4.0, 0.5, 9.0, 2.0];
 
 fn b() -> SMatrix<f64, 6, N> {
-    ThrusterParams::default().configuration()
+    ThrustersParams::default().configuration()
 }
 
 /// The null space of B, from its SVD, independent of the allocation's.
@@ -52,7 +52,7 @@ fn a_saturated_command_meets_the_conditions_of_its_box() {
         Vector6::new(0.0, 0.0, 400.0, 0.0, 0.0, -80.0),
     ];
     let healths = [[1.0; N], [0.0, 1.0, 1.0, 1.0, 1.0], [1.0, 0.5, 1.0, 0.25, 1.0]];
-    let t_max = ThrusterParams::default().t_max;
+    let t_max = ThrustersParams::default().t_max;
     for tau in &commands {
         for health in &healths {
             let limits: [f64; N] = std::array::from_fn(|i| t_max[i] * health[i]);

@@ -5,18 +5,15 @@
 
 use fmi_export::{Events, FmuModel};
 use fmu_thrusters::fmu::GannetThrustersFmu;
-use fmu_thrusters::geometry::ThrusterError;
-use fmu_thrusters::{ThrusterParams, N};
+use fmu_thrusters::{HealthOutOfRange, ParamError, ThrustersError, ThrustersParams, N};
 
 /// The name of the parameter `change` makes invalid, or `None` if valid.
-fn refused(change: impl Fn(&mut ThrusterParams)) -> Option<String> {
-    let mut p = ThrusterParams::default();
+fn refused(change: impl Fn(&mut ThrustersParams)) -> Option<String> {
+    let mut p = ThrustersParams::default();
     change(&mut p);
     match p.validate() {
         Ok(()) => None,
-        Err(ThrusterError::Parameter { name, .. }) => Some(name),
-        Err(ThrusterError::Direction { k, .. }) => Some(format!("e_{k}")),
-        Err(e) => panic!("not a parameter error: {e}"),
+        Err(ParamError { name, .. }) => Some(name),
     }
 }
 
@@ -28,9 +25,9 @@ fn every_parameter_is_checked_at_its_boundary() {
         assert_eq!(refused(|p| p.position[i][2] = f64::NAN), Some(format!("r_z_{k}")));
         assert_eq!(refused(|p| p.position[i][0] = f64::INFINITY), Some(format!("r_x_{k}")));
         assert_eq!(refused(|p| p.position[i] = [-3.0, 2.0, 1.0]), None, "any finite position");
-        assert_eq!(refused(|p| p.direction[i] = [0.0; 3]), Some(format!("e_{k}")));
-        assert_eq!(refused(|p| p.direction[i] = [1e-10, 0.0, 0.0]), Some(format!("e_{k}")), "below 1e-9");
-        assert_eq!(refused(|p| p.direction[i] = [0.0, f64::NAN, 1.0]), Some(format!("e_{k}")));
+        assert_eq!(refused(|p| p.direction[i] = [0.0; 3]), Some(format!("e_x_{k}")));
+        assert_eq!(refused(|p| p.direction[i] = [1e-10, 0.0, 0.0]), Some(format!("e_x_{k}")), "below 1e-9");
+        assert_eq!(refused(|p| p.direction[i] = [0.0, f64::NAN, 1.0]), Some(format!("e_y_{k}")));
         assert_eq!(refused(|p| p.direction[i] = [0.0, 2e-9, 0.0]), None, "a short direction is normalized");
         for bad in [0.0, -1.0, f64::INFINITY, f64::NAN] {
             assert_eq!(refused(|p| p.t_max[i] = bad), Some(format!("T_max_{k}")), "T_max_{k} = {bad}");
@@ -49,7 +46,7 @@ fn every_parameter_is_checked_at_its_boundary() {
 fn the_model_refuses_bad_parameters_and_healths_and_steps_toward_the_command() {
     let mut m = GannetThrustersFmu::default();
     m.thrusters.params.time_constant = 0.0;
-    assert!(matches!(m.exit_initialization(0.0), Err(ThrusterError::Parameter { .. })));
+    assert!(matches!(m.exit_initialization(0.0), Err(ThrustersError::Parameter(_))));
 
     let mut m = GannetThrustersFmu::default();
     let mut events = Events::default();
@@ -65,8 +62,8 @@ fn the_model_refuses_bad_parameters_and_healths_and_steps_toward_the_command() {
         assert!((got - want).abs() < 1e-6, "delivered {got} for {want}");
     }
     m.health[2] = 1.5;
-    assert!(matches!(m.update_outputs(50.0, &mut events), Err(ThrusterError::Health { k: 3, .. })));
-    assert!(matches!(m.do_step(50.0, 0.1, &mut events), Err(ThrusterError::Health { k: 3, .. })));
+    assert!(matches!(m.update_outputs(50.0, &mut events), Err(ThrustersError::Health(HealthOutOfRange { k: 3, .. }))));
+    assert!(matches!(m.do_step(50.0, 0.1, &mut events), Err(ThrustersError::Health(HealthOutOfRange { k: 3, .. }))));
 }
 
 #[test]
