@@ -9,7 +9,8 @@
 //! so no output depends on an input directly.
 
 use crate::params::ParamError;
-use crate::sensors::{SensorParams, Sensors, Truth};
+use crate::params::SensorsParams;
+use crate::sensors::{Sensors, Truth};
 use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{DefaultExperiment, Deps, Interface, ModelInfo, Variable};
@@ -18,31 +19,13 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct GannetSensorsFmu {
     /// Set before initialization; the sensors are built from them then.
-    pub params: SensorParams,
+    pub params: SensorsParams,
     /// Inputs: the true state.
     pub truth: Truth,
     pub sensors: Sensors,
 }
 
-/// The inputs, in the order of η then ν: the plant's outputs x … r.
-pub const TRUE_STATE: [&str; 12] = [
-    "x_true",
-    "y_true",
-    "z_true",
-    "phi_true",
-    "theta_true",
-    "psi_true",
-    "u_true",
-    "v_true",
-    "w_true",
-    "p_true",
-    "q_true",
-    "r_true",
-];
-/// The plant output each input takes (the same order).
-pub const PLANT_OUTPUTS: [&str; 12] = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"];
-/// The sensors, by the prefix of their parameters and status outputs.
-pub const SENSORS: [&str; 4] = ["depth", "ahrs", "dvl", "usbl"];
+pub use crate::names::*;
 
 type V = Variable<GannetSensorsFmu>;
 const NONE: Deps = Deps::On(&[]);
@@ -152,7 +135,7 @@ impl Interface for GannetSensorsFmu {
             V::integer_output("dvl_count", 46, "DVL pings delivered so far, valid or not", |m| m.sensors.dvl.out.count).output_deps(NONE).initial_deps(NONE),
             V::boolean_output("dvl_valid", 47, "The last DVL ping had bottom lock and was not lost", |m| m.sensors.dvl.out.valid).output_deps(NONE).initial_deps(NONE),
             V::real_output("dvl_time", 48, Some("s"), "When the held velocity was sampled", |m| m.sensors.dvl.out.taken).output_deps(NONE).initial_deps(NONE),
-            V::integer_output("usbl_count", 49, "USBL fixes delivered so far, valid or not", |m| m.sensors.usbl.out.count).output_deps(NONE).initial_deps(NONE),
+            V::integer_output(USBL_COUNT, 49, "USBL fixes delivered so far, valid or not", |m| m.sensors.usbl.out.count).output_deps(NONE).initial_deps(NONE),
             V::boolean_output("usbl_valid", 50, "The last USBL fix delivered was valid", |m| m.sensors.usbl.out.valid).output_deps(NONE).initial_deps(NONE),
             V::real_output("usbl_time", 51, Some("s"), "When the held fix was taken (its time of validity)", |m| m.sensors.usbl.out.taken).output_deps(NONE).initial_deps(NONE),
             // --- the whole grade ---
@@ -197,7 +180,7 @@ impl Interface for GannetSensorsFmu {
     ];
 }
 
-/// Why the sensors refused a call.
+/// Why the sensors refused a call: a parameter, or a step.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SensorsError {
     #[error(transparent)]

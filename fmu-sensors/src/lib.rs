@@ -7,20 +7,25 @@
 //!
 //! The modules form a tree, each using only those above it:
 //!
+//! * [`names`]: the variable names the rest of the project reads;
 //! * [`noise`]: the random streams (ChaCha8) and one channel's error;
 //! * [`sampler`]: one sensor's timing (rate, latency, hold, dropout);
 //! * [`grade`]: the default figures, from datasheets;
+//! * [`params`]: the parameters and their check ([`ParamError`]);
 //! * [`sensors`]: the vehicle's sensors on the true state;
-//! * [`params`]: the parameters' checks;
-//! * [`fmu`]: the FMU variable table (no FFI: the `cdylib` crate exports it).
+//! * [`fmu`]: the FMU variable table and [`SensorsError`] (no FFI: the
+//!   `cdylib` crate exports it).
 #![forbid(unsafe_code)]
 
 pub mod fmu;
 pub mod grade;
+pub mod names;
 pub mod noise;
 pub mod params;
 pub mod sampler;
 pub mod sensors;
 
+pub use fmu::SensorsError;
 pub use grade::Grade;
-pub use sensors::{SensorParams, Sensors, Truth};
+pub use params::{ParamError, SensorsParams};
+pub use sensors::{Sensors, TooManySamples, Truth};

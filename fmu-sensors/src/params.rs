@@ -1,24 +1,62 @@
-//! The sensors' parameters checked before the run: each error names the
-//! FMU parameter at fault and its value.
+//! The sensors' parameters (the grade, the seabed, the transceiver, the
+//! seed) and their check before the run: each error names the FMU
+//! parameter at fault and its value.
 
+use crate::grade::Grade;
 use crate::noise::ChannelSpec;
 use crate::sampler::Timing;
-use crate::sensors::SensorParams;
+use serde::{Deserialize, Serialize};
 
-/// A parameter outside what the model can use.
+/// What the sensors are given: the grade, the seabed, the transceiver,
+/// the seed, and whether they err at all.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SensorsParams {
+    pub grade: Grade,
+    /// Every σ (white, turn-on, walk, and the DVL's and USBL's fractions)
+    /// multiplied by this: the grade scaled.
+    pub noise_scale: f64,
+    /// Depth of the seabed below the surface (m): the DVL's altitude is
+    /// `seabed_depth − z`.
+    pub seabed_depth: f64,
+    /// The USBL transceiver (NED, m).
+    pub transceiver: [f64; 3],
+    /// false: every output is the true value at its sample time (no
+    /// noise, bias, quantization or random dropout; the timing and the
+    /// DVL's bottom lock stay).
+    pub noise: bool,
+    pub seed: i32,
+}
+
+impl Default for SensorsParams {
+    fn default() -> Self {
+        SensorsParams {
+            grade: Grade::default(),
+            noise_scale: 1.0,
+            seabed_depth: 30.0,
+            transceiver: [0.0, 0.0, 0.0],
+            noise: true,
+            seed: 1,
+        }
+    }
+}
+
+/// A parameter the sensors cannot use: its name as the FMU names it
+/// (`dvl_rate`, `usbl_noise`, ...), its value, the rule it breaks.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("parameter {name} = {value} must be {rule}")]
+#[error("parameter {name} = {value} {rule}")]
 pub struct ParamError {
     pub name: String,
     pub value: f64,
-    pub rule: &'static str,
+    pub rule: String,
 }
 
-fn check(name: &str, value: f64, ok: bool, rule: &'static str) -> Result<(), ParamError> {
+/// `value` finite and `ok`, or else the error "parameter `name` = `value`
+/// must be `rule`".
+fn check(name: &str, value: f64, ok: bool, rule: &str) -> Result<(), ParamError> {
     if ok && value.is_finite() {
         Ok(())
     } else {
-        Err(ParamError { name: name.to_string(), value, rule })
+        Err(ParamError { name: name.to_string(), value, rule: format!("must be {rule}") })
     }
 }
 
@@ -45,7 +83,7 @@ fn channel(prefix: &str, c: &ChannelSpec) -> Result<(), ParamError> {
     Ok(())
 }
 
-impl SensorParams {
+impl SensorsParams {
     /// Every rate positive, latencies and σ's not negative, probabilities
     /// within [0, 1], the DVL's altitude range not empty.
     pub fn validate(&self) -> Result<(), ParamError> {

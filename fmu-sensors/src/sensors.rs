@@ -8,8 +8,8 @@
 //! * USBL: x, y, its error growing with the slant range from the
 //!   transceiver.
 
-use crate::grade::Grade;
 use crate::noise::{Channel, ChannelSpec, Stream};
+use crate::params::SensorsParams;
 use crate::sampler::{Sampler, Timing};
 use serde::{Deserialize, Serialize};
 
@@ -36,39 +36,6 @@ pub struct TooManySamples {
     pub h: f64,
 }
 
-/// What the sensors are given: the grade, the seabed, the transceiver,
-/// the seed, and whether they err at all.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct SensorParams {
-    pub grade: Grade,
-    /// Every σ (white, turn-on, walk, and the DVL's and USBL's fractions)
-    /// multiplied by this: the grade scaled.
-    pub noise_scale: f64,
-    /// Depth of the seabed below the surface (m): the DVL's altitude is
-    /// `seabed_depth − z`.
-    pub seabed_depth: f64,
-    /// The USBL transceiver (NED, m).
-    pub transceiver: [f64; 3],
-    /// false: every output is the true value at its sample time (no
-    /// noise, bias, quantization or random dropout; the timing and the
-    /// DVL's bottom lock stay).
-    pub noise: bool,
-    pub seed: i32,
-}
-
-impl Default for SensorParams {
-    fn default() -> Self {
-        SensorParams {
-            grade: Grade::default(),
-            noise_scale: 1.0,
-            seabed_depth: 30.0,
-            transceiver: [0.0, 0.0, 0.0],
-            noise: true,
-            seed: 1,
-        }
-    }
-}
-
 /// The random stream of each sensor: one stream per sensor, so that
 /// changing one sensor's rate leaves the others' numbers as they were.
 const DEPTH: u64 = 1;
@@ -88,7 +55,7 @@ pub struct Sensor<const N: usize> {
 }
 
 impl<const N: usize> Sensor<N> {
-    fn new(timing: Timing, specs: [ChannelSpec; N], p: &SensorParams, stream: u64) -> Self {
+    fn new(timing: Timing, specs: [ChannelSpec; N], p: &SensorsParams, stream: u64) -> Self {
         let specs: Vec<ChannelSpec> = specs.iter().map(|s| scaled(s, p.noise_scale)).collect();
         let mut rng = Stream::new(p.seed as u32 as u64, stream);
         let channels = specs.iter().map(|s| Channel::start(s, p.noise, &mut rng)).collect();
@@ -133,7 +100,7 @@ pub fn wrap(a: f64) -> f64 {
 /// Every sensor of the vehicle.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Sensors {
-    pub params: SensorParams,
+    pub params: SensorsParams,
     pub depth: Sensor<1>,
     /// φ, θ, ψ, p, q, r.
     pub ahrs: Sensor<6>,
@@ -146,13 +113,13 @@ pub struct Sensors {
 
 impl Default for Sensors {
     fn default() -> Self {
-        Sensors::new(SensorParams::default(), 0.0)
+        Sensors::new(SensorsParams::default(), 0.0)
     }
 }
 
 impl Sensors {
     /// Switched on at `t0`: each channel's turn-on bias drawn.
-    pub fn new(p: SensorParams, t0: f64) -> Sensors {
+    pub fn new(p: SensorsParams, t0: f64) -> Sensors {
         let g = &p.grade;
         let (rp, hd, gy) = (g.roll_pitch, g.heading, g.gyro);
         Sensors {
