@@ -9,8 +9,8 @@
 //! feedthrough); the step predicts to the next.
 
 use crate::filter::{PitchSingular, ATTITUDE, DEPTH_BIAS, GYRO_BIAS, POSITION, VELOCITY};
-use crate::navigation::{Measured, NavParams, Navigation, AHRS, DEPTH, DVL, USBL};
-use crate::params::ParamError;
+use crate::navigation::{Measured, Navigation, AHRS, DEPTH, DVL, USBL};
+use crate::params::{NavigationParams, ParamError};
 use fmi_export::{Events, FmuModel, RealBlock};
 use model_description::osp::{Axis::*, Group, GroupKind::*};
 use model_description::{DefaultExperiment, Interface, ModelInfo, Variable};
@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 pub struct GannetNavigationFmu {
-    pub params: NavParams,
+    pub params: NavigationParams,
     pub measured: Measured,
     pub nav: Navigation,
     /// The estimate at the current communication point, η then ν.
@@ -33,23 +33,8 @@ impl GannetNavigationFmu {
     }
 }
 
-/// The measurement inputs, in the order of the sensors' outputs they take.
-pub const MEASURED: [(&str, &str); 12] = [
-    ("z_meas", "z"),
-    ("phi_meas", "phi"),
-    ("theta_meas", "theta"),
-    ("psi_meas", "psi"),
-    ("p_meas", "p"),
-    ("q_meas", "q"),
-    ("r_meas", "r"),
-    ("u_meas", "u"),
-    ("v_meas", "v"),
-    ("w_meas", "w"),
-    ("x_meas", "x"),
-    ("y_meas", "y"),
-];
-/// The estimate outputs: η then ν, the autopilot's inputs.
-pub const ESTIMATE: [&str; 12] = ["x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"];
+pub use crate::names::*;
+
 /// The standard deviations, with the state each is of.
 pub const SIGMAS: [(&str, usize); 9] = [
     ("sigma_x", POSITION),
@@ -82,18 +67,18 @@ impl Interface for GannetNavigationFmu {
     #[rustfmt::skip] // one variable a line: the table reads as one
     const VARIABLES: &'static [V] = &[
         // --- inputs: the measurements ---
-        V::real_input("z_meas", 1, Some("m"), "Measured depth (the sensors' z)", |m| m.measured.z, |m, v| m.measured.z = v),
-        V::real_input("phi_meas", 2, Some("rad"), "Measured roll (the sensors' phi)", |m| m.measured.attitude[0], |m, v| m.measured.attitude[0] = v),
-        V::real_input("theta_meas", 3, Some("rad"), "Measured pitch (the sensors' theta)", |m| m.measured.attitude[1], |m, v| m.measured.attitude[1] = v),
-        V::real_input("psi_meas", 4, Some("rad"), "Measured heading (the sensors' psi)", |m| m.measured.attitude[2], |m, v| m.measured.attitude[2] = v),
-        V::real_input("p_meas", 5, Some("rad/s"), "Measured roll rate (the sensors' p)", |m| m.measured.rates[0], |m, v| m.measured.rates[0] = v),
-        V::real_input("q_meas", 6, Some("rad/s"), "Measured pitch rate (the sensors' q)", |m| m.measured.rates[1], |m, v| m.measured.rates[1] = v),
-        V::real_input("r_meas", 7, Some("rad/s"), "Measured yaw rate (the sensors' r)", |m| m.measured.rates[2], |m, v| m.measured.rates[2] = v),
-        V::real_input("u_meas", 8, Some("m/s"), "Measured surge velocity over the ground (the sensors' u)", |m| m.measured.velocity[0], |m, v| m.measured.velocity[0] = v),
-        V::real_input("v_meas", 9, Some("m/s"), "Measured sway velocity over the ground (the sensors' v)", |m| m.measured.velocity[1], |m, v| m.measured.velocity[1] = v),
-        V::real_input("w_meas", 10, Some("m/s"), "Measured heave velocity over the ground (the sensors' w)", |m| m.measured.velocity[2], |m, v| m.measured.velocity[2] = v),
-        V::real_input("x_meas", 11, Some("m"), "Measured north position (the sensors' x)", |m| m.measured.position[0], |m, v| m.measured.position[0] = v),
-        V::real_input("y_meas", 12, Some("m"), "Measured east position (the sensors' y)", |m| m.measured.position[1], |m, v| m.measured.position[1] = v),
+        V::real_input(MEASURED[0].0, 1, Some("m"), "Measured depth (the sensors' z)", |m| m.measured.z, |m, v| m.measured.z = v),
+        V::real_input(MEASURED[1].0, 2, Some("rad"), "Measured roll (the sensors' phi)", |m| m.measured.attitude[0], |m, v| m.measured.attitude[0] = v),
+        V::real_input(MEASURED[2].0, 3, Some("rad"), "Measured pitch (the sensors' theta)", |m| m.measured.attitude[1], |m, v| m.measured.attitude[1] = v),
+        V::real_input(MEASURED[3].0, 4, Some("rad"), "Measured heading (the sensors' psi)", |m| m.measured.attitude[2], |m, v| m.measured.attitude[2] = v),
+        V::real_input(MEASURED[4].0, 5, Some("rad/s"), "Measured roll rate (the sensors' p)", |m| m.measured.rates[0], |m, v| m.measured.rates[0] = v),
+        V::real_input(MEASURED[5].0, 6, Some("rad/s"), "Measured pitch rate (the sensors' q)", |m| m.measured.rates[1], |m, v| m.measured.rates[1] = v),
+        V::real_input(MEASURED[6].0, 7, Some("rad/s"), "Measured yaw rate (the sensors' r)", |m| m.measured.rates[2], |m, v| m.measured.rates[2] = v),
+        V::real_input(MEASURED[7].0, 8, Some("m/s"), "Measured surge velocity over the ground (the sensors' u)", |m| m.measured.velocity[0], |m, v| m.measured.velocity[0] = v),
+        V::real_input(MEASURED[8].0, 9, Some("m/s"), "Measured sway velocity over the ground (the sensors' v)", |m| m.measured.velocity[1], |m, v| m.measured.velocity[1] = v),
+        V::real_input(MEASURED[9].0, 10, Some("m/s"), "Measured heave velocity over the ground (the sensors' w)", |m| m.measured.velocity[2], |m, v| m.measured.velocity[2] = v),
+        V::real_input(MEASURED[10].0, 11, Some("m"), "Measured north position (the sensors' x)", |m| m.measured.position[0], |m, v| m.measured.position[0] = v),
+        V::real_input(MEASURED[11].0, 12, Some("m"), "Measured east position (the sensors' y)", |m| m.measured.position[1], |m, v| m.measured.position[1] = v),
         // --- inputs: each sensor's samples ---
         V::integer_input("depth_count", 13, "Depth samples delivered so far", |m| m.measured.count[DEPTH], |m, v| m.measured.count[DEPTH] = v),
         V::boolean_input("depth_valid", 14, "The last depth sample was valid", |m| m.measured.valid[DEPTH], |m, v| m.measured.valid[DEPTH] = v),
@@ -136,7 +121,7 @@ impl Interface for GannetNavigationFmu {
         V::real_output(SIGMAS[6].0, 56, Some("m/s"), "Standard deviation of u", |m| m.nav.sigma(SIGMAS[6].1)),
         V::real_output(SIGMAS[7].0, 57, Some("m/s"), "Standard deviation of v", |m| m.nav.sigma(SIGMAS[7].1)),
         V::real_output(SIGMAS[8].0, 58, Some("m/s"), "Standard deviation of w", |m| m.nav.sigma(SIGMAS[8].1)),
-        V::real_output("sigma_position", 59, Some("m"), "The position's uncertainty: sqrt(sigma_x^2 + sigma_y^2 + sigma_z^2)", |m| m.nav.position_sigma()),
+        V::real_output(SIGMA_POSITION, 59, Some("m"), "The position's uncertainty: sqrt(sigma_x^2 + sigma_y^2 + sigma_z^2)", |m| m.nav.position_sigma()),
         V::real_output("gyro_bias_p", 60, Some("rad/s"), "Estimated bias of the roll-rate gyro", |m| {
             m.nav.ekf.x[GYRO_BIAS]
         }),
@@ -150,6 +135,9 @@ impl Interface for GannetNavigationFmu {
         // --- parameters: what the filter assumes ---
         V::real_parameter("noise_scale", 100, None, "The sensors' default grade, every standard deviation multiplied by this, as the filter assumes it", |m| m.params.noise_scale, |m, v| m.params.noise_scale = v),
         V::real_parameter("velocity_walk", 101, Some("m/s"), "Standard deviation of the velocity's change over 1 s that the filter allows", |m| m.params.velocity_walk, |m, v| m.params.velocity_walk = v),
+        // x0 … psi0 (110..=113) stand before 102..=109: the archives list the
+        // variables in the table's order, and their GUID hashes it, so this
+        // order is the released FMU's and moving them would change it
         V::real_parameter("x0", 110, Some("m"), "Initial estimate of x (where the vehicle is launched)", |m| m.params.start[0], |m, v| m.params.start[0] = v),
         V::real_parameter("y0", 111, Some("m"), "Initial estimate of y", |m| m.params.start[1], |m, v| m.params.start[1] = v),
         V::real_parameter("z0", 112, Some("m"), "Initial estimate of z", |m| m.params.start[2], |m, v| m.params.start[2] = v),
@@ -173,7 +161,8 @@ impl Interface for GannetNavigationFmu {
     ];
 }
 
-/// Why the navigation refused a call.
+/// Why the navigation refused a call: a parameter, or a step (the
+/// predicted pitch reached ±90°).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum NavigationError {
     #[error(transparent)]

@@ -6,15 +6,21 @@
 //!
 //! The modules form a tree, each using only those above it:
 //!
+//! * [`names`]: the variable names the rest of the project reads;
 //! * [`filter`]: the states, the kinematic process and the EKF's steps;
+//! * [`params`]: the parameters and their check ([`ParamError`]);
 //! * [`navigation`]: the sensors' samples into the filter, latency and all;
-//! * [`params`]: the parameters' checks;
-//! * [`fmu`]: the FMU variable table (no FFI: the `cdylib` crate exports it).
+//! * [`fmu`]: the FMU variable table and [`NavigationError`] (no FFI: the
+//!   `cdylib` crate exports it).
 #![forbid(unsafe_code)]
 
 pub mod filter;
 pub mod fmu;
+pub mod names;
 pub mod navigation;
 pub mod params;
 
-pub use navigation::{Measured, NavParams, Navigation};
+pub use filter::PitchSingular;
+pub use fmu::NavigationError;
+pub use navigation::{Measured, Navigation};
+pub use params::{NavigationParams, ParamError};

@@ -8,7 +8,7 @@
 
 use crate::filter::{rows, Covariance, Ekf, PitchSingular, State};
 use crate::filter::{AHRS_BIAS, ATTITUDE, DEPTH_BIAS, GYRO_BIAS, POSITION, VELOCITY};
-use fmu_sensors::Grade;
+use crate::params::NavigationParams;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
@@ -16,7 +16,7 @@ use std::collections::VecDeque;
 /// The most communication points the history keeps: 2 s at 1 kHz.
 pub const MAX_PAST: usize = 2000;
 
-/// The sensors, in the order of their counts (`fmu_sensors::fmu::SENSORS`).
+/// The sensors, in the order of their counts (`fmu_sensors::names::SENSORS`).
 pub const DEPTH: usize = 0;
 pub const AHRS: usize = 1;
 pub const DVL: usize = 2;
@@ -58,48 +58,6 @@ impl Default for Measured {
     }
 }
 
-/// The filter's standard deviations at the start.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Initial {
-    pub position: f64,
-    pub velocity: f64,
-    pub roll_pitch: f64,
-    pub heading: f64,
-}
-
-/// What the filter assumes: the sensors' grade (by default theirs) scaled,
-/// the transceiver's position, the velocity walk, the initial spread.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct NavParams {
-    pub grade: Grade,
-    pub noise_scale: f64,
-    pub transceiver: [f64; 3],
-    /// The standard deviation of the velocity's change over 1 s that the
-    /// filter allows (m/s): how fast it lets the vehicle accelerate.
-    pub velocity_walk: f64,
-    pub initial: Initial,
-    /// The estimate at the start: x, y, z, ψ (where the vehicle was
-    /// launched; the rest starts at 0).
-    pub start: [f64; 4],
-    /// How far back the filter keeps its estimates (s), for measurements
-    /// that arrive late: at least the largest latency plus a step.
-    pub history: f64,
-}
-
-impl Default for NavParams {
-    fn default() -> Self {
-        NavParams {
-            grade: Grade::default(),
-            noise_scale: 1.0,
-            transceiver: [0.0; 3],
-            velocity_walk: 0.1,
-            initial: Initial { position: 2.5, velocity: 1.0, roll_pitch: 0.2, heading: std::f64::consts::PI },
-            start: [0.0; 4],
-            history: 2.0,
-        }
-    }
-}
-
 /// The smallest variance a measurement is given (so that noise-free
 /// sensors, `noise_scale = 0`, keep the innovation's covariance invertible).
 const MIN_VARIANCE: f64 = 1e-12;
@@ -112,7 +70,7 @@ fn wrap(a: f64) -> f64 {
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Navigation {
-    pub params: NavParams,
+    pub params: NavigationParams,
     pub ekf: Ekf,
     /// The rates the prediction uses: the last valid gyro sample.
     pub omega: [f64; 3],
@@ -126,12 +84,12 @@ pub struct Navigation {
 
 impl Default for Navigation {
     fn default() -> Self {
-        Navigation::new(NavParams::default())
+        Navigation::new(NavigationParams::default())
     }
 }
 
 impl Navigation {
-    pub fn new(params: NavParams) -> Navigation {
+    pub fn new(params: NavigationParams) -> Navigation {
         let (g, k, i) = (&params.grade, params.noise_scale, &params.initial);
         let mut p0 = State::zeros();
         let mut set = |at: usize, n: usize, sigma: f64| (at..at + n).for_each(|j| p0[j] = sigma * sigma);
