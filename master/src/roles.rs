@@ -1,15 +1,16 @@
 //! Which instance of a run plays which part, found by the variable names
-//! of our FMUs' tables (each crate's constants): the autopilot has `x_d`,
+//! of our FMUs' tables (each crate's `names` constants): the autopilot has `x_d`,
 //! the navigation `sigma_position`, the sensors `usbl_count`; the plant is
 //! the instance with `x` that is none of these. A system of other FMUs has
 //! none of these parts, and the summary reports what it can.
 
 use crate::record::Trace;
+use fmu_autopilot::names::REFERENCE;
 
 /// The navigation's position uncertainty, by which its instance is known.
-pub const NAVIGATION_SIGMA: &str = "sigma_position";
+pub const NAVIGATION_SIGMA: &str = fmu_navigation::names::SIGMA_POSITION;
 /// An output only the sensors have.
-const SENSORS_MARK: &str = "usbl_count";
+const SENSORS_MARK: &str = fmu_sensors::names::USBL_COUNT;
 
 /// The instance of the first column ending in `.<name>`.
 fn instance_of(t: &Trace, name: &str) -> Option<String> {
@@ -17,7 +18,7 @@ fn instance_of(t: &Trace, name: &str) -> Option<String> {
 }
 
 pub fn autopilot(t: &Trace) -> Option<String> {
-    instance_of(t, "x_d")
+    instance_of(t, REFERENCE[0])
 }
 
 pub fn navigation(t: &Trace) -> Option<String> {

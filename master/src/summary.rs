@@ -10,6 +10,8 @@ use crate::record::Trace;
 use crate::roles::{self, NAVIGATION_SIGMA};
 use cosim::Outcome;
 use fmu_autopilot::fmu::{COMMANDS, ESTIMATES, EXTENDED_ESTIMATES};
+use fmu_autopilot::names::{REFERENCE, WAYPOINT_INDEX};
+use fmu_plant::names::ETA;
 use fmu_thrusters::fmu::THRUSTS;
 
 use serde::Serialize;
@@ -102,11 +104,12 @@ fn wrap(a: f64) -> f64 {
 /// Columns of the vehicle's true position and heading ([`roles::plant`]).
 fn position_columns(t: &Trace) -> Option<[usize; 4]> {
     let p = roles::plant(t)?;
+    let [x, y, z, _, _, psi] = ETA;
     Some([
-        t.column(&format!("{p}.x"))?,
-        t.column(&format!("{p}.y"))?,
-        t.column(&format!("{p}.z"))?,
-        t.column(&format!("{p}.psi"))?,
+        t.column(&format!("{p}.{x}"))?,
+        t.column(&format!("{p}.{y}"))?,
+        t.column(&format!("{p}.{z}"))?,
+        t.column(&format!("{p}.{psi}"))?,
     ])
 }
 
@@ -114,8 +117,8 @@ fn position_columns(t: &Trace) -> Option<[usize; 4]> {
 /// uncertainty, for a run with a navigation.
 fn navigation_errors(t: &Trace) -> (Option<Stats>, Option<Stats>) {
     let (Some(nav), Some([x, y, z, _])) = (roles::navigation(t), position_columns(t)) else { return (None, None) };
-    let Some(est) = ["x", "y", "z"].map(|n| t.column(&format!("{nav}.{n}"))).into_iter().collect::<Option<Vec<_>>>()
-    else {
+    let position = &fmu_navigation::names::ESTIMATE[..3];
+    let Some(est) = position.iter().map(|n| t.column(&format!("{nav}.{n}"))).collect::<Option<Vec<_>>>() else {
         return (None, None);
     };
     let error =
@@ -178,7 +181,7 @@ pub fn summarize_as(system: &str, o: &Outcome, with_information: bool) -> Summar
 fn waypoint_times(o: &Outcome) -> Vec<(usize, f64)> {
     let t = &o.trace;
     let mut waypoint_times = Vec::new();
-    if let Some(c) = t.column_ending("waypoint_index") {
+    if let Some(c) = t.column_ending(WAYPOINT_INDEX) {
         let mut last = t.rows.first().map_or(1.0, |r| r[c]);
         for r in &t.rows {
             if r[c] != last {
@@ -196,12 +199,12 @@ fn waypoint_times(o: &Outcome) -> Vec<(usize, f64)> {
 /// The true tracking error |p − p_d| and the heading error, with the
 /// tracking error before and after the first event.
 fn tracking_errors(t: &Trace, event: &mut Option<EventSplit>) -> (Option<Stats>, Option<Stats>) {
-    let (Some([x, y, z, psi]), Some(xd)) = (position_columns(t), t.column_ending("x_d")) else {
+    let (Some([x, y, z, psi]), Some(xd)) = (position_columns(t), t.column_ending(REFERENCE[0])) else {
         return (None, None);
     };
     let (yd, zd, psid) = (xd + 1, xd + 2, xd + 3); // x_d y_d z_d psi_d are adjacent outputs
     let named = |i: usize, n: &str| t.columns[i].ends_with(n);
-    if !(named(yd, "y_d") && named(zd, "z_d") && named(psid, "psi_d")) {
+    if !(named(yd, REFERENCE[1]) && named(zd, REFERENCE[2]) && named(psid, REFERENCE[3])) {
         return (None, None);
     }
     let distance = |r: &Vec<f64>| ((r[x] - r[xd]).powi(2) + (r[y] - r[yd]).powi(2) + (r[z] - r[zd]).powi(2)).sqrt();

@@ -18,7 +18,11 @@ use crate::record::Trace;
 use anyhow::{anyhow, Result};
 use cosim::Outcome;
 use fmu_autopilot::fmu::{ESTIMATED_PLANT_PARAMETERS, ESTIMATES};
+// the names of the reference r_d = [x_d y_d z_d ψ_d] (REFERENCE is the colour)
+use fmu_autopilot::names::{COMMANDS, MISSION_COMPLETE, REFERENCE as R_D, WAYPOINT_INDEX};
+use fmu_plant::names::ETA;
 use fmu_thrusters::fmu::THRUSTS;
+use fmu_thrusters::names::T_MAX;
 use notation::{symbol, unit, unit_of, with_unit};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -129,7 +133,7 @@ fn time_figure(path: &Path, title: &str, entries: &[Entry<'_>], t: &Trace, panel
 
 fn path_3d(path: &Path, t: &Trace) -> Result<()> {
     let [x, y, z, xd, yd, zd] =
-        [col(t, "x")?, col(t, "y")?, col(t, "z")?, col(t, "x_d")?, col(t, "y_d")?, col(t, "z_d")?];
+        [col(t, ETA[0])?, col(t, ETA[1])?, col(t, ETA[2])?, col(t, R_D[0])?, col(t, R_D[1])?, col(t, R_D[2])?];
     let size = (900, 800);
     let mut svg = String::new();
     {
@@ -205,8 +209,8 @@ fn extended(t: &Trace, added: Vec<(String, Vec<f64>)>) -> Trace {
 /// Way-point arrivals: the times `waypoint_index` moves on, labelled with
 /// the index of the way-point reached (in `waypoints`, the start 0).
 fn arrivals(t: &Trace) -> Result<Vec<(f64, String)>> {
-    let c = col(t, "waypoint_index")?;
-    let done = col(t, "mission_complete")?;
+    let c = col(t, WAYPOINT_INDEX)?;
+    let done = col(t, MISSION_COMPLETE)?;
     let mut out = Vec::new();
     for w in t.rows.windows(2) {
         if w[1][c] > w[0][c] || (w[1][done] != 0.0 && w[0][done] == 0.0) {
@@ -228,8 +232,8 @@ fn thrust_figure<'a>(dir: &'a Path, o: &'a Outcome) -> Result<Option<Figure<'a>>
     let mut panels = Vec::new();
     for (i, name) in THRUSTS.iter().enumerate() {
         let mut panel = Panel::new(format!("{name} (N)"), vec![(col(t, name)?, VEHICLE, false)]);
-        let limit = format!("T_max_{}", i + 1);
-        if let Some((_, v)) = o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(limit.as_str())) {
+        let limit = T_MAX[i];
+        if let Some((_, v)) = o.parameters.iter().find(|(k, _)| k.rsplit('.').next() == Some(limit)) {
             panel.levels.push((*v, format!("±{limit} = {v} N")));
             panel.levels.push((-*v, String::new()));
         }
@@ -294,13 +298,13 @@ fn position_figure<'a>(dir: &'a Path, t: &'a Trace) -> Result<Figure<'a>> {
     let pair = |name: &str, reference: &str, desc: &str| -> Result<Panel> {
         Ok(Panel::new(desc, vec![(col(t, name)?, VEHICLE, false), (col(t, reference)?, REFERENCE, true)]))
     };
-    let mut depth = pair("z", "z_d", DEPTH)?;
+    let mut depth = pair(ETA[2], R_D[2], DEPTH)?;
     depth.down = true;
     let panels = [
-        pair("x", "x_d", "north x (m)")?,
-        pair("y", "y_d", "east y (m)")?,
+        pair(ETA[0], R_D[0], "north x (m)")?,
+        pair(ETA[1], R_D[1], "east y (m)")?,
         depth,
-        pair("psi", "psi_d", "heading ψ (rad)")?,
+        pair(ETA[5], R_D[3], "heading ψ (rad)")?,
     ];
     Ok(Box::new(move || {
         let p = dir.join("fig6_position_heading.svg");
@@ -313,9 +317,9 @@ fn position_figure<'a>(dir: &'a Path, t: &'a Trace) -> Result<Figure<'a>> {
 /// Fig. 7: the autopilot's τ_X, τ_Z, τ_N.
 fn commands_figure<'a>(dir: &'a Path, t: &'a Trace) -> Result<Figure<'a>> {
     let panels = [
-        Panel::new("surge force τ_X (N)", vec![(col(t, "tau_X")?, VEHICLE, false)]),
-        Panel::new("heave force τ_Z (N)", vec![(col(t, "tau_Z")?, VEHICLE, false)]),
-        Panel::new("yaw moment τ_N (N·m)", vec![(col(t, "tau_N")?, VEHICLE, false)]),
+        Panel::new("surge force τ_X (N)", vec![(col(t, COMMANDS[0])?, VEHICLE, false)]),
+        Panel::new("heave force τ_Z (N)", vec![(col(t, COMMANDS[1])?, VEHICLE, false)]),
+        Panel::new("yaw moment τ_N (N·m)", vec![(col(t, COMMANDS[2])?, VEHICLE, false)]),
     ];
     Ok(Box::new(move || {
         let p = dir.join("fig7_commands.svg");
@@ -354,14 +358,14 @@ fn estimates_figure<'a>(dir: &'a Path, o: &'a Outcome) -> Result<Figure<'a>> {
 fn tracking_error_figure<'a>(dir: &'a Path, o: &'a Outcome) -> Result<Figure<'a>> {
     let t = &o.trace;
     let [x, y, z, xd, yd, zd, psi, psid] = [
-        col(t, "x")?,
-        col(t, "y")?,
-        col(t, "z")?,
-        col(t, "x_d")?,
-        col(t, "y_d")?,
-        col(t, "z_d")?,
-        col(t, "psi")?,
-        col(t, "psi_d")?,
+        col(t, ETA[0])?,
+        col(t, ETA[1])?,
+        col(t, ETA[2])?,
+        col(t, R_D[0])?,
+        col(t, R_D[1])?,
+        col(t, R_D[2])?,
+        col(t, ETA[5])?,
+        col(t, R_D[3])?,
     ];
     let distance: Vec<f64> = t
         .rows
