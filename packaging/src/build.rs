@@ -114,6 +114,13 @@ pub fn host() -> &'static Target {
 }
 
 impl Target {
+    /// The host's target ([`host`]), by its triple: the table is a `const`,
+    /// so two references to one entry need not be the same address (an
+    /// address comparison was false here, and `--native` built with zig).
+    pub fn is_host(&self) -> bool {
+        self.triple == host().triple
+    }
+
     /// The triple without cargo-zigbuild's glibc suffix: the folder under
     /// `target/` and the name rustc knows.
     pub fn rust_triple(&self) -> &'static str {
@@ -149,7 +156,7 @@ impl Build {
     /// What the archive's documentation page says of a binary's build.
     pub fn description(self, target: &Target) -> String {
         match (self, target.linker) {
-            (Build::Native, _) if std::ptr::eq(target, host()) => {
+            (Build::Native, _) if target.is_host() => {
                 "native build (--native): linked against the build machine's glibc, for development".into()
             }
             (_, Linker::MinGw) => {
@@ -233,8 +240,8 @@ pub fn build(
     target_dir: &Path,
 ) -> Result<PathBuf, BuildError> {
     let default_cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let native = build == Build::Native && std::ptr::eq(target, host());
-    let tools = if std::ptr::eq(target, host()) {
+    let native = build == Build::Native && target.is_host();
+    let tools = if target.is_host() {
         Toolchain { cargo: default_cargo.clone().into(), rustc: None, build_std: false }
     } else {
         toolchain(target, &default_cargo)?
