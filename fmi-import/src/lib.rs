@@ -19,7 +19,7 @@ pub mod binaries;
 pub mod ffi;
 
 pub use archive::{Archive, ArchiveError, Library};
-pub use ffi::{CallError, CallResult, EventInfo, Kind, LoadError, LogSink, Status, Stepped};
+pub use ffi::{CallError, CallLog, CallResult, EventInfo, FmuState, Kind, LoadError, LogSink, Status, Stepped};
 
 /// The two standards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -1,8 +1,9 @@
 //! FMI 2.0: the library and one instance of it, every call the engine
 //! makes. The module's safety argument is in [`super`].
 
+use super::calls_log::{CStrings, CallLogger};
 use super::log::{gannet_fmi2_logger, LogSink};
-use super::{c_string, check, copied, CallError, CallResult, EventInfo, Kind, LoadError, Status, Stepped};
+use super::{c_string, check, copied, CallError, CallResult, EventInfo, FmuState, Kind, LoadError, Status, Stepped};
 use fmi_sys::fmi2 as b;
 use std::ffi::CString;
 use std::sync::Arc;
@@ -44,6 +45,14 @@ library!(
         fmi2GetContinuousStates,
         fmi2GetNominalsOfContinuousStates,
     ],
+    optional: [
+        fmi2GetFMUstate,
+        fmi2SetFMUstate,
+        fmi2FreeFMUstate,
+        fmi2SerializedFMUstateSize,
+        fmi2SerializeFMUstate,
+        fmi2DeSerializeFMUstate,
+    ],
 );
 
 /// One FMI 2.0 instance.
@@ -57,19 +66,30 @@ pub struct Instance {
     _strings: [CString; 3],
     /// fmi2Boolean scratch for Boolean get/set.
     booleans: Vec<b::fmi2Boolean>,
+    /// Where the calls are logged, if they are (`None`: one test a call).
+    calls: Option<Box<CallLogger>>,
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status.
+/// its status; where the calls are logged, the arguments after `;` (a
+/// format, as the call log shows them) are logged with the status.
 macro_rules! call {
-    ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {{
+    ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {
+        call!($self, $f($($arg),*); "")
+    };
+    ($self:ident, $f:ident($($arg:expr),* $(,)?); $($log:tt)+) => {{
         // SAFETY: the module's argument: a function found at load, the
         // instance pointer this library returned, arguments as the
         // signature asks (each array's pointer and length from one slice).
         let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
+        if let Some(calls) = &$self.calls {
+            calls.call(stringify!($f), format_args!($($log)+), status as u32);
+        }
         check(stringify!($f), status as u32, &$self.sink)
     }};
 }
+
+mod state;
 
 impl Instance {
     /// `fmi2Instantiate` for `kind`, the messages going to `sink`.
@@ -108,10 +128,22 @@ impl Instance {
                 logging as b::fmi2Boolean,
             )
         };
+        let calls = sink.calls().cloned().map(Box::new);
+        if let Some(calls) = &calls {
+            calls.returned(
+                "fmi2Instantiate",
+                format_args!(
+                    "instanceName={name:?}, fmuType={}, fmuGUID={guid:?}, fmuResourceLocation={resource_uri:?}, \
+                     visible=false, loggingOn={logging}",
+                    if kind == Kind::CoSimulation { "fmi2CoSimulation" } else { "fmi2ModelExchange" }
+                ),
+                if c.is_null() { "NULL" } else { "OK" },
+            );
+        }
         if c.is_null() {
             return Err(LoadError::Instantiate { call: "fmi2Instantiate", reason: sink.take_errors() });
         }
-        Ok(Instance { lib, c, sink, _callbacks: callbacks, _strings: strings, booleans: Vec::new() })
+        Ok(Instance { lib, c, sink, _callbacks: callbacks, _strings: strings, booleans: Vec::new(), calls })
     }
 
     /// The messages this instance logged.
@@ -121,15 +153,13 @@ impl Instance {
 
     /// `fmi2SetupExperiment` then `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
+        let (tolerance_defined, stop_defined) = (tolerance.is_some(), stop.is_some());
+        let (tolerance, stop) = (tolerance.unwrap_or(0.0), stop.unwrap_or(0.0));
         call!(
             self,
-            fmi2SetupExperiment(
-                tolerance.is_some() as b::fmi2Boolean,
-                tolerance.unwrap_or(0.0),
-                start,
-                stop.is_some() as b::fmi2Boolean,
-                stop.unwrap_or(0.0),
-            )
+            fmi2SetupExperiment(tolerance_defined as b::fmi2Boolean, tolerance, start, stop_defined as b::fmi2Boolean, stop);
+            "toleranceDefined={tolerance_defined}, tolerance={tolerance:?}, startTime={start:?}, \
+             stopTimeDefined={stop_defined}, stopTime={stop:?}"
         )?;
         call!(self, fmi2EnterInitializationMode())
     }
@@ -149,25 +179,25 @@ impl Instance {
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
-        call!(self, fmi2GetReal(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()))
+        call!(self, fmi2GetReal(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={vrs:?}, value={out:?}")
     }
 
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
-        call!(self, fmi2SetReal(vrs.as_ptr(), vrs.len(), values.as_ptr()))
+        call!(self, fmi2SetReal(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={vrs:?}, value={values:?}")
     }
 
     #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
-        call!(self, fmi2GetInteger(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()))
+        call!(self, fmi2GetInteger(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={vrs:?}, value={out:?}")
     }
 
     #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
-        call!(self, fmi2SetInteger(vrs.as_ptr(), vrs.len(), values.as_ptr()))
+        call!(self, fmi2SetInteger(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={vrs:?}, value={values:?}")
     }
 
     #[inline]
@@ -177,7 +207,7 @@ impl Instance {
             self.booleans.resize(vrs.len(), 0);
         }
         let ints = &mut self.booleans[..vrs.len()];
-        let r = call!(self, fmi2GetBoolean(vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()));
+        let r = call!(self, fmi2GetBoolean(vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()); "vr={vrs:?}, value={ints:?}");
         for (o, i) in out.iter_mut().zip(ints.iter()) {
             *o = *i != 0;
         }
@@ -189,7 +219,7 @@ impl Instance {
         let mut ints = std::mem::take(&mut self.booleans);
         ints.clear();
         ints.extend(values.iter().map(|&v| v as b::fmi2Boolean));
-        let r = call!(self, fmi2SetBoolean(vrs.as_ptr(), vrs.len(), ints.as_ptr()));
+        let r = call!(self, fmi2SetBoolean(vrs.as_ptr(), vrs.len(), ints.as_ptr()); "vr={vrs:?}, value={ints:?}");
         self.booleans = ints;
         r
     }
@@ -197,7 +227,10 @@ impl Instance {
     /// The strings copied before any other call can invalidate them.
     pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
         let mut ptrs: Vec<b::fmi2String> = vec![std::ptr::null(); vrs.len()];
-        call!(self, fmi2GetString(vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr()))?;
+        // SAFETY (the log's): the FMU's strings (or NULL), read before any other call on it.
+        call!(self, fmi2GetString(vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr()); "vr={vrs:?}, value={}", unsafe {
+            CStrings::new(&ptrs)
+        })?;
         // SAFETY: the FMU's strings, valid until the next call on it.
         Ok(ptrs.into_iter().map(|p| unsafe { copied(p) }).collect())
     }
@@ -205,20 +238,33 @@ impl Instance {
     pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
         let ptrs: Vec<b::fmi2String> = values.iter().map(|s| s.as_ptr()).collect();
-        call!(self, fmi2SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr()))
+        call!(self, fmi2SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr()); "vr={vrs:?}, value={values:?}")
     }
 
     /// `fmi2DoStep`; a Discard asks `fmi2Terminated` whether the FMU ended
     /// the simulation (then it is no error) and where it stopped.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
-        match call!(self, fmi2DoStep(t, h, 1)) {
+        let step = call!(
+            self,
+            fmi2DoStep(t, h, 1);
+            "currentCommunicationPoint={t:?}, communicationStepSize={h:?}, noSetFMUStatePriorToCurrentPoint=true"
+        );
+        match step {
             Ok(()) => Ok(Stepped::default()),
             Err(e) if e.status == Status::Discard => {
                 let mut terminated: b::fmi2Boolean = 0;
                 let mut last = f64::NAN;
-                let asked = call!(self, fmi2GetBooleanStatus(b::fmi2StatusKind_fmi2Terminated, &mut terminated));
-                let _ = call!(self, fmi2GetRealStatus(b::fmi2StatusKind_fmi2LastSuccessfulTime, &mut last));
+                let asked = call!(
+                    self,
+                    fmi2GetBooleanStatus(b::fmi2StatusKind_fmi2Terminated, &mut terminated);
+                    "s=fmi2Terminated, value={terminated}"
+                );
+                let _ = call!(
+                    self,
+                    fmi2GetRealStatus(b::fmi2StatusKind_fmi2LastSuccessfulTime, &mut last);
+                    "s=fmi2LastSuccessfulTime, value={last:?}"
+                );
                 if asked.is_ok() && terminated != 0 {
                     Ok(Stepped { terminated: true, last_time: last.is_finite().then_some(last), event: false })
                 } else {
@@ -242,7 +288,18 @@ impl Instance {
             nextEventTimeDefined: 0,
             nextEventTime: 0.0,
         };
-        call!(self, fmi2NewDiscreteStates(&mut info))?;
+        call!(
+            self,
+            fmi2NewDiscreteStates(&mut info);
+            "newDiscreteStatesNeeded={}, terminateSimulation={}, nominalsOfContinuousStatesChanged={}, \
+             valuesOfContinuousStatesChanged={}, nextEventTimeDefined={}, nextEventTime={:?}",
+            info.newDiscreteStatesNeeded,
+            info.terminateSimulation,
+            info.nominalsOfContinuousStatesChanged,
+            info.valuesOfContinuousStatesChanged,
+            info.nextEventTimeDefined,
+            info.nextEventTime
+        )?;
         Ok(EventInfo {
             discrete_states_need_update: info.newDiscreteStatesNeeded != 0,
             terminate_simulation: info.terminateSimulation != 0,
@@ -259,32 +316,36 @@ impl Instance {
     /// `(enter event mode, terminate simulation)`.
     pub fn completed_integrator_step(&mut self) -> CallResult<(bool, bool)> {
         let (mut event, mut terminate): (b::fmi2Boolean, b::fmi2Boolean) = (0, 0);
-        call!(self, fmi2CompletedIntegratorStep(1, &mut event, &mut terminate))?;
+        call!(
+            self,
+            fmi2CompletedIntegratorStep(1, &mut event, &mut terminate);
+            "noSetFMUStatePriorToCurrentPoint=true, enterEventMode={event}, terminateSimulation={terminate}"
+        )?;
         Ok((event != 0, terminate != 0))
     }
 
     pub fn set_time(&mut self, t: f64) -> CallResult {
-        call!(self, fmi2SetTime(t))
+        call!(self, fmi2SetTime(t); "time={t:?}")
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
-        call!(self, fmi2SetContinuousStates(x.as_ptr(), x.len()))
+        call!(self, fmi2SetContinuousStates(x.as_ptr(), x.len()); "x={x:?}")
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetContinuousStates(x.as_mut_ptr(), x.len()))
+        call!(self, fmi2GetContinuousStates(x.as_mut_ptr(), x.len()); "x={x:?}")
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetDerivatives(dx.as_mut_ptr(), dx.len()))
+        call!(self, fmi2GetDerivatives(dx.as_mut_ptr(), dx.len()); "derivatives={dx:?}")
     }
 
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetEventIndicators(z.as_mut_ptr(), z.len()))
+        call!(self, fmi2GetEventIndicators(z.as_mut_ptr(), z.len()); "eventIndicators={z:?}")
     }
 
     pub fn get_nominals(&mut self, nominals: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()))
+        call!(self, fmi2GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()); "x_nominal={nominals:?}")
     }
 }
 
@@ -292,6 +353,9 @@ impl Drop for Instance {
     fn drop(&mut self) {
         // SAFETY: the module's argument; the instance is not used again.
         unsafe { self.lib.binding.fmi2FreeInstance(self.c) };
+        if let Some(calls) = &self.calls {
+            calls.returned("fmi2FreeInstance", format_args!(""), "");
+        }
     }
 }
 

@@ -1,8 +1,9 @@
 //! FMI 3.0: the library and one instance of it, every call the engine
 //! makes. The module's safety argument is in [`super`].
 
+use super::calls_log::{CStrings, CallLogger, Sizes};
 use super::log::{fmi3_message, LogSink};
-use super::{c_string, check, copied, CallResult, EventInfo, Kind, LoadError, Stepped};
+use super::{c_string, check, copied, CallResult, EventInfo, FmuState, Kind, LoadError, Stepped};
 use fmi_sys::fmi3 as b;
 use std::ffi::CString;
 use std::sync::Arc;
@@ -62,6 +63,14 @@ library!(
         fmi3GetContinuousStates,
         fmi3GetNominalsOfContinuousStates,
     ],
+    optional: [
+        fmi3GetFMUState,
+        fmi3SetFMUState,
+        fmi3FreeFMUState,
+        fmi3SerializedFMUStateSize,
+        fmi3SerializeFMUState,
+        fmi3DeserializeFMUState,
+    ],
 );
 
 /// One FMI 3.0 instance.
@@ -71,19 +80,31 @@ pub struct Instance {
     lib: Arc<Library>,
     c: b::fmi3Instance,
     sink: Box<LogSink>,
+    /// Where the calls are logged, if they are (`None`: one test a call).
+    calls: Option<Box<CallLogger>>,
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status.
+/// its status; where the calls are logged, the arguments after `;` (a
+/// format, as the call log shows them) are logged with the status.
 macro_rules! call {
-    ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {{
+    ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {
+        call!($self, $f($($arg),*); "")
+    };
+    ($self:ident, $f:ident($($arg:expr),* $(,)?); $($log:tt)+) => {{
         // SAFETY: the module's argument: a function found at load, the
         // instance pointer this library returned, arguments as the
         // signature asks (each array's pointer and length from one slice).
         let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
+        if let Some(calls) = &$self.calls {
+            #[allow(clippy::unnecessary_cast)] // u32 already on some targets
+            calls.call(stringify!($f), format_args!($($log)+), status as u32);
+        }
         check(stringify!($f), status as u32, &$self.sink)
     }};
 }
+
+mod state;
 
 /// Typed get and set of the numeric types and Boolean: every value of
 /// every listed variable (arrays whole), `values.len()` of them.
@@ -91,11 +112,13 @@ macro_rules! typed {
     ($($get:ident $set:ident $fget:ident $fset:ident $t:ty;)*) => {$(
         #[inline]
         pub fn $get(&mut self, vrs: &[u32], out: &mut [$t]) -> CallResult {
-            call!(self, $fget(vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()))
+            call!(self, $fget(vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len());
+                "valueReferences={vrs:?}, values={out:?}")
         }
         #[inline]
         pub fn $set(&mut self, vrs: &[u32], values: &[$t]) -> CallResult {
-            call!(self, $fset(vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()))
+            call!(self, $fset(vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len());
+                "valueReferences={vrs:?}, values={values:?}")
         }
     )*};
 }
@@ -151,10 +174,29 @@ impl Instance {
                 ),
             }
         };
+        let calls = sink.calls().cloned().map(Box::new);
+        if let Some(calls) = &calls {
+            let resource_path = resource_path.to_string();
+            let co_simulation = if kind == Kind::CoSimulation {
+                ", eventModeUsed=false, earlyReturnAllowed=false, requiredIntermediateVariables=[]"
+            } else {
+                ""
+            };
+            calls.returned(
+                call,
+                format_args!(
+                    "instanceName={:?}, instantiationToken={:?}, resourcePath={resource_path:?}, visible=false, \
+                     loggingOn={logging}{co_simulation}",
+                    name.to_string_lossy(),
+                    token.to_string_lossy()
+                ),
+                if c.is_null() { "NULL" } else { "OK" },
+            );
+        }
         if c.is_null() {
             return Err(LoadError::Instantiate { call, reason: sink.take_errors() });
         }
-        Ok(Instance { lib, c, sink })
+        Ok(Instance { lib, c, sink, calls })
     }
 
     /// The messages this instance logged.
@@ -163,15 +205,13 @@ impl Instance {
     }
 
     pub fn enter_initialization_mode(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult {
+        let (tolerance_defined, stop_defined) = (tolerance.is_some(), stop.is_some());
+        let (tolerance, stop) = (tolerance.unwrap_or(0.0), stop.unwrap_or(0.0));
         call!(
             self,
-            fmi3EnterInitializationMode(
-                tolerance.is_some(),
-                tolerance.unwrap_or(0.0),
-                start,
-                stop.is_some(),
-                stop.unwrap_or(0.0),
-            )
+            fmi3EnterInitializationMode(tolerance_defined, tolerance, start, stop_defined, stop);
+            "toleranceDefined={tolerance_defined}, tolerance={tolerance:?}, startTime={start:?}, \
+             stopTimeDefined={stop_defined}, stopTime={stop:?}"
         )
     }
 
@@ -212,21 +252,25 @@ impl Instance {
     /// `n` strings, copied before any other call can invalidate them.
     pub fn get_string(&mut self, vrs: &[u32], n: usize) -> CallResult<Vec<String>> {
         let mut ptrs: Vec<b::fmi3String> = vec![std::ptr::null(); n];
-        call!(self, fmi3GetString(vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr(), n))?;
+        // SAFETY (the log's): the FMU's strings (or NULL), read before any other call on it.
+        call!(self, fmi3GetString(vrs.as_ptr(), vrs.len(), ptrs.as_mut_ptr(), n);
+            "valueReferences={vrs:?}, values={}", unsafe { CStrings::new(&ptrs) })?;
         // SAFETY: the FMU's strings, valid until the next call on it.
         Ok(ptrs.into_iter().map(|p| unsafe { copied(p) }).collect())
     }
 
     pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
         let ptrs: Vec<b::fmi3String> = values.iter().map(|s| s.as_ptr()).collect();
-        call!(self, fmi3SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr(), ptrs.len()))
+        call!(self, fmi3SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr(), ptrs.len());
+            "valueReferences={vrs:?}, values={values:?}")
     }
 
     /// `n` binary values, copied before any other call can invalidate them.
     pub fn get_binary(&mut self, vrs: &[u32], n: usize) -> CallResult<Vec<Vec<u8>>> {
         let mut sizes = vec![0usize; n];
         let mut ptrs: Vec<b::fmi3Binary> = vec![std::ptr::null(); n];
-        call!(self, fmi3GetBinary(vrs.as_ptr(), vrs.len(), sizes.as_mut_ptr(), ptrs.as_mut_ptr(), n))?;
+        call!(self, fmi3GetBinary(vrs.as_ptr(), vrs.len(), sizes.as_mut_ptr(), ptrs.as_mut_ptr(), n);
+            "valueReferences={vrs:?}, values={}", Sizes(&sizes))?;
         Ok(ptrs
             .iter()
             .zip(&sizes)
@@ -244,14 +288,21 @@ impl Instance {
     pub fn set_binary(&mut self, vrs: &[u32], values: &[Vec<u8>]) -> CallResult {
         let sizes: Vec<usize> = values.iter().map(Vec::len).collect();
         let ptrs: Vec<b::fmi3Binary> = values.iter().map(|v| v.as_ptr()).collect();
-        call!(self, fmi3SetBinary(vrs.as_ptr(), vrs.len(), sizes.as_ptr(), ptrs.as_ptr(), ptrs.len()))
+        call!(self, fmi3SetBinary(vrs.as_ptr(), vrs.len(), sizes.as_ptr(), ptrs.as_ptr(), ptrs.len());
+            "valueReferences={vrs:?}, values={}", Sizes(&sizes))
     }
 
     /// `fmi3DoStep`, with where and why the FMU stopped.
     #[inline]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t + h);
-        call!(self, fmi3DoStep(t, h, true, &mut event, &mut terminate, &mut early, &mut last))?;
+        call!(
+            self,
+            fmi3DoStep(t, h, true, &mut event, &mut terminate, &mut early, &mut last);
+            "currentCommunicationPoint={t:?}, communicationStepSize={h:?}, noSetFMUStatePriorToCurrentPoint=true, \
+             eventHandlingNeeded={event}, terminateSimulation={terminate}, earlyReturn={early}, \
+             lastSuccessfulTime={last:?}"
+        )?;
         let short = (terminate || early) && last.is_finite();
         Ok(Stepped { terminated: terminate, last_time: short.then_some(last), event })
     }
@@ -265,7 +316,10 @@ impl Instance {
             (false, false, false, false, false, 0.0);
         call!(
             self,
-            fmi3UpdateDiscreteStates(&mut update, &mut terminate, &mut nominals, &mut values, &mut defined, &mut next)
+            fmi3UpdateDiscreteStates(&mut update, &mut terminate, &mut nominals, &mut values, &mut defined, &mut next);
+            "discreteStatesNeedUpdate={update}, terminateSimulation={terminate}, \
+             nominalsOfContinuousStatesChanged={nominals}, valuesOfContinuousStatesChanged={values}, \
+             nextEventTimeDefined={defined}, nextEventTime={next:?}"
         )?;
         Ok(EventInfo {
             discrete_states_need_update: update,
@@ -283,32 +337,36 @@ impl Instance {
     /// `(enter event mode, terminate simulation)`.
     pub fn completed_integrator_step(&mut self) -> CallResult<(bool, bool)> {
         let (mut event, mut terminate) = (false, false);
-        call!(self, fmi3CompletedIntegratorStep(true, &mut event, &mut terminate))?;
+        call!(
+            self,
+            fmi3CompletedIntegratorStep(true, &mut event, &mut terminate);
+            "noSetFMUStatePriorToCurrentPoint=true, enterEventMode={event}, terminateSimulation={terminate}"
+        )?;
         Ok((event, terminate))
     }
 
     pub fn set_time(&mut self, t: f64) -> CallResult {
-        call!(self, fmi3SetTime(t))
+        call!(self, fmi3SetTime(t); "time={t:?}")
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
-        call!(self, fmi3SetContinuousStates(x.as_ptr(), x.len()))
+        call!(self, fmi3SetContinuousStates(x.as_ptr(), x.len()); "continuousStates={x:?}")
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetContinuousStates(x.as_mut_ptr(), x.len()))
+        call!(self, fmi3GetContinuousStates(x.as_mut_ptr(), x.len()); "continuousStates={x:?}")
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetContinuousStateDerivatives(dx.as_mut_ptr(), dx.len()))
+        call!(self, fmi3GetContinuousStateDerivatives(dx.as_mut_ptr(), dx.len()); "derivatives={dx:?}")
     }
 
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetEventIndicators(z.as_mut_ptr(), z.len()))
+        call!(self, fmi3GetEventIndicators(z.as_mut_ptr(), z.len()); "eventIndicators={z:?}")
     }
 
     pub fn get_nominals(&mut self, nominals: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()))
+        call!(self, fmi3GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()); "nominals={nominals:?}")
     }
 }
 
@@ -316,6 +374,9 @@ impl Drop for Instance {
     fn drop(&mut self) {
         // SAFETY: the module's argument; the instance is not used again.
         unsafe { self.lib.binding.fmi3FreeInstance(self.c) };
+        if let Some(calls) = &self.calls {
+            calls.returned("fmi3FreeInstance", format_args!(""), "");
+        }
     }
 }
 

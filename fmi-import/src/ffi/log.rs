@@ -24,11 +24,25 @@ pub struct LogSink {
     instance: String,
     verbose: bool,
     errors: Mutex<VecDeque<String>>,
+    /// Where the instance's FMI calls are logged, if they are.
+    calls: Option<super::calls_log::CallLogger>,
 }
 
 impl LogSink {
     pub fn new(instance: &str, verbose: bool) -> Box<LogSink> {
-        Box::new(LogSink { instance: instance.to_string(), verbose, errors: Mutex::new(VecDeque::new()) })
+        Box::new(LogSink { instance: instance.to_string(), verbose, errors: Mutex::new(VecDeque::new()), calls: None })
+    }
+
+    /// The same sink, the instance's FMI calls (from its instantiation to
+    /// its `FreeInstance`) logged to `log`, one line each.
+    pub fn log_calls(mut self: Box<Self>, log: std::sync::Arc<super::CallLog>) -> Box<LogSink> {
+        self.calls = Some(super::calls_log::CallLogger::new(&self.instance, log));
+        self
+    }
+
+    /// The logger of the instance's calls, if they are logged.
+    pub(super) fn calls(&self) -> Option<&super::calls_log::CallLogger> {
+        self.calls.as_ref()
     }
 
     /// The errors logged since they were last taken, joined; `None` if none.

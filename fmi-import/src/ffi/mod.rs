@@ -21,17 +21,22 @@
 
 /// One standard's library: the functions of its interface by name (those
 /// every instance calls, and those of Co-Simulation and of Model
-/// Exchange), [`required`](fmi2::required) and the `Library` that loads a
-/// binary and checks that every function the chosen interface needs was
-/// found in it. One list of names per standard, written once.
+/// Exchange, and the optional ones), [`required`](fmi2::required) and the
+/// `Library` that loads a binary and checks that every function the chosen
+/// interface needs was found in it. One list of names per standard, written
+/// once.
 macro_rules! library {
     ($standard:literal, $binding:ty,
      common: [$($c:ident),* $(,)?],
      co_simulation: [$($cs:ident),* $(,)?],
-     model_exchange: [$($me:ident),* $(,)?] $(,)?) => {
+     model_exchange: [$($me:ident),* $(,)?],
+     optional: [$($o:ident),* $(,)?] $(,)?) => {
         const COMMON: &[&str] = &[$(stringify!($c)),*];
         const CO_SIMULATION: &[&str] = &[$(stringify!($cs)),*];
         const MODEL_EXCHANGE: &[&str] = &[$(stringify!($me)),*];
+        /// Functions the master calls only when asked to (the FMU state),
+        /// never required: [`Library::exports`] says whether a binary has each.
+        pub const OPTIONAL: &[&str] = &[$(stringify!($o)),*];
 
         /// The functions an instance of `kind` calls: what [`Library::load`]
         /// requires and what the binary's exports are checked for.
@@ -69,14 +74,29 @@ macro_rules! library {
                 }
                 Ok(std::sync::Arc::new(Library { binding }))
             }
+
+            /// Whether the binary exports `name`, a function of the lists.
+            pub fn exports(&self, name: &str) -> bool {
+                match name {
+                    $(stringify!($c) => self.binding.$c.is_ok(),)*
+                    $(stringify!($cs) => self.binding.$cs.is_ok(),)*
+                    $(stringify!($me) => self.binding.$me.is_ok(),)*
+                    $(stringify!($o) => self.binding.$o.is_ok(),)*
+                    _ => false,
+                }
+            }
         }
     };
 }
 
+mod calls_log;
 pub mod fmi2;
 pub mod fmi3;
+mod fmu_state;
 mod log;
 
+pub use calls_log::CallLog;
+pub use fmu_state::FmuState;
 pub use log::LogSink;
 
 use std::fmt;
