@@ -4,6 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, LoadOptions, Tolerance, Value, VarInfo, VarType};
+use fmi_import::CallLog;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use system_format::{resolve_with, Model, Source, SystemFile};
@@ -67,6 +68,12 @@ impl System {
     /// [`System::load`], with values given outside the file (`--set`,
     /// `--stop-time`) in place of the file's.
     pub fn load_with(path: &Path, overrides: &Overrides) -> Result<System> {
+        Self::load_logged(path, overrides, None)
+    }
+
+    /// [`System::load_with`], every FMI call of every instance logged to
+    /// `calls` if given (`--log-fmi-calls`).
+    pub fn load_logged(path: &Path, overrides: &Overrides, calls: Option<&std::sync::Arc<CallLog>>) -> Result<System> {
         let (file, text) = SystemFile::read(path)?;
         let src = Source { path, text: &text };
         file.times(&src)?; // before any FMU is opened
@@ -75,10 +82,8 @@ impl System {
         for spec in file.instance_specs(&src)? {
             let tolerance = spec.tolerance.map_or_else(Tolerance::default, |v| Tolerance { rtol: v, atol: v });
             let opts = LoadOptions { interface: spec.interface, solver: spec.solver, tolerance };
-            let fmu = Fmu::load_with(&base.join(&spec.fmu), &spec.name, opts).map_err(|e| Error::Instance {
-                at: spec.fmu_at.clone(),
-                instance: spec.name.clone(),
-                error: Box::new(e),
+            let fmu = Fmu::load_logged(&base.join(&spec.fmu), &spec.name, opts, calls).map_err(|e| {
+                Error::Instance { at: spec.fmu_at.clone(), instance: spec.name.clone(), error: Box::new(e) }
             })?;
             fmus.push(fmu);
         }

@@ -111,6 +111,16 @@ impl<I: MeCalls> Integrated<I> {
         self.event_iteration()
     }
 
+    /// After the instance was put back in a saved state (which holds its
+    /// mode: after a run, continuous-time mode), in place of its
+    /// initialization: event mode and the event iteration, which hand over
+    /// its states, indicators and next time event. `Ok(true)`: the FMU
+    /// ended the simulation there.
+    pub fn resume(&mut self) -> CallResult<bool> {
+        self.running = true;
+        self.event()
+    }
+
     pub fn before_discrete_set(&mut self) -> CallResult {
         if self.running && !self.in_event_mode {
             self.inst.enter_event_mode()?;

@@ -11,11 +11,13 @@ mod backend;
 pub mod buffer;
 pub mod events;
 mod solver;
+mod state;
 
 pub use buffer::{Buffer, Cell};
 pub use events::EVENT_TIME_TOLERANCE;
 pub use model_description::read::{ModelDescription, Variability};
 pub use solver::{Dopri5Fault, IntegrationError, Tolerance};
+pub use state::state_unsupported;
 pub use system_format::values::hex;
 pub use system_format::{did_you_mean, not_a_time, value_from_text, Causality, Interface, Solver, Value, Var, VarType};
 
@@ -23,7 +25,7 @@ use crate::error::{Error, Result, ValueFault};
 use backend::Backend;
 use events::Integrated;
 use fmi_import::ffi::{fmi2, fmi3};
-use fmi_import::{Archive, CallError, Kind, Library, LogSink, Standard, Stepped};
+use fmi_import::{Archive, CallError, CallLog, Kind, Library, LogSink, Standard, Stepped};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
@@ -185,6 +187,17 @@ impl Fmu {
     /// instantiate for the chosen interface (and the master's solver for
     /// Model Exchange). The FMI version is read from the archive.
     pub fn load_with(path: &Path, instance_name: &str, opts: LoadOptions) -> Result<Fmu> {
+        Self::load_logged(path, instance_name, opts, None)
+    }
+
+    /// [`Fmu::load_with`], every FMI call of the instance (its
+    /// instantiation to its `FreeInstance`) logged to `calls` if given.
+    pub fn load_logged(
+        path: &Path,
+        instance_name: &str,
+        opts: LoadOptions,
+        calls: Option<&std::sync::Arc<CallLog>>,
+    ) -> Result<Fmu> {
         let (archive, md) = open(path)?;
         if let Some(why) = unsupported(&md, opts.interface) {
             return Err(archive_error(path, why));
@@ -215,6 +228,7 @@ impl Fmu {
             .collect();
         let verbose = crate::capture::verbose();
         let sink = LogSink::new(instance_name, verbose);
+        let sink = if let Some(log) = calls { sink.log_calls(log.clone()) } else { sink };
         let failed = |e: fmi_import::LoadError| archive_error(path, e.to_string());
         let (states, indicators) = (md.continuous_states(), md.event_indicator_count());
         macro_rules! integrated {

@@ -33,6 +33,7 @@ pub fn read(root: &Node) -> Result<ModelDescription, ReadError> {
             can_be_instantiated_only_once_per_process: flag(i, "canBeInstantiatedOnlyOncePerProcess"),
             can_handle_variable_communication_step_size: flag(i, "canHandleVariableCommunicationStepSize"),
             can_get_and_set_fmu_state: flag(i, "canGetAndSetFMUstate") || flag(i, "canGetAndSetFMUState"),
+            can_serialize_fmu_state: flag(i, "canSerializeFMUstate") || flag(i, "canSerializeFMUState"),
             has_event_mode: flag(i, "hasEventMode"),
             provides_intermediate_update: flag(i, "providesIntermediateUpdate"),
             needs_completed_integrator_step: if fmi3 {

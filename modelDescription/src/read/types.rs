@@ -215,6 +215,8 @@ pub struct InterfaceInfo {
     pub can_be_instantiated_only_once_per_process: bool,
     pub can_handle_variable_communication_step_size: bool,
     pub can_get_and_set_fmu_state: bool,
+    /// `canSerializeFMUstate` (FMI 2.0) / `canSerializeFMUState` (3.0).
+    pub can_serialize_fmu_state: bool,
     /// FMI 3.0 Co-Simulation.
     pub has_event_mode: bool,
     pub provides_intermediate_update: bool,
