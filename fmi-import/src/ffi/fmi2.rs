@@ -71,21 +71,36 @@ pub struct Instance {
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status; where the calls are logged, the arguments after `;` (a
-/// format, as the call log shows them) are logged with the status.
+/// its status. Where the calls are logged, the call is made on a path of
+/// its own, which logs it with the format and arguments after `;`. Each
+/// argument is copied there (`{ arg }`: pass `&*slice` for a mutable
+/// one), so that the log takes no address on the unlogged path and an
+/// unlogged call costs one test of the log more than the call itself.
+///
+/// `f` must be a function [`Library::load`] required, or an optional one
+/// the caller found first ([`Library::exports`]).
 macro_rules! call {
     ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {
         call!($self, $f($($arg),*); "")
     };
-    ($self:ident, $f:ident($($arg:expr),* $(,)?); $($log:tt)+) => {{
-        // SAFETY: the module's argument: a function found at load, the
-        // instance pointer this library returned, arguments as the
-        // signature asks (each array's pointer and length from one slice).
-        let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
-        if let Some(calls) = &$self.calls {
-            calls.call(stringify!($f), format_args!($($log)+), status as u32);
-        }
-        check(stringify!($f), status as u32, &$self.sink)
+    ($self:ident, $f:ident($($arg:expr),* $(,)?); $fmt:literal $(, $a:expr)* $(,)?) => {{
+        // SAFETY: the function was found at load (a required one, or an
+        // optional one the caller looked for), so the binding holds it.
+        let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
+        // SAFETY (both calls): the module's argument: the instance pointer
+        // this library returned, arguments as the signature asks (each
+        // array's pointer and length from one slice).
+        let status = if let Some(calls) = &$self.calls {
+            let status = unsafe { f($self.c, $($arg),*) };
+            let status = status as u32;
+            calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
+            status
+        } else {
+            let status = unsafe { f($self.c, $($arg),*) };
+            let status = status as u32;
+            status
+        };
+        check(stringify!($f), status, &$self.sink)
     }};
 }
 
@@ -179,25 +194,25 @@ impl Instance {
     #[inline]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
-        call!(self, fmi2GetReal(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={vrs:?}, value={out:?}")
+        call!(self, fmi2GetReal(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={:?}, value={:?}", vrs, &*out)
     }
 
     #[inline]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
-        call!(self, fmi2SetReal(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={vrs:?}, value={values:?}")
+        call!(self, fmi2SetReal(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={:?}, value={:?}", vrs, values)
     }
 
     #[inline]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
-        call!(self, fmi2GetInteger(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={vrs:?}, value={out:?}")
+        call!(self, fmi2GetInteger(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={:?}, value={:?}", vrs, &*out)
     }
 
     #[inline]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
-        call!(self, fmi2SetInteger(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={vrs:?}, value={values:?}")
+        call!(self, fmi2SetInteger(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={:?}, value={:?}", vrs, values)
     }
 
     #[inline]
@@ -207,7 +222,8 @@ impl Instance {
             self.booleans.resize(vrs.len(), 0);
         }
         let ints = &mut self.booleans[..vrs.len()];
-        let r = call!(self, fmi2GetBoolean(vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()); "vr={vrs:?}, value={ints:?}");
+        let r =
+            call!(self, fmi2GetBoolean(vrs.as_ptr(), vrs.len(), ints.as_mut_ptr()); "vr={:?}, value={:?}", vrs, &*ints);
         for (o, i) in out.iter_mut().zip(ints.iter()) {
             *o = *i != 0;
         }
@@ -219,7 +235,7 @@ impl Instance {
         let mut ints = std::mem::take(&mut self.booleans);
         ints.clear();
         ints.extend(values.iter().map(|&v| v as b::fmi2Boolean));
-        let r = call!(self, fmi2SetBoolean(vrs.as_ptr(), vrs.len(), ints.as_ptr()); "vr={vrs:?}, value={ints:?}");
+        let r = call!(self, fmi2SetBoolean(vrs.as_ptr(), vrs.len(), ints.as_ptr()); "vr={:?}, value={:?}", vrs, &*ints);
         self.booleans = ints;
         r
     }
@@ -238,7 +254,7 @@ impl Instance {
     pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
         let ptrs: Vec<b::fmi2String> = values.iter().map(|s| s.as_ptr()).collect();
-        call!(self, fmi2SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr()); "vr={vrs:?}, value={values:?}")
+        call!(self, fmi2SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr()); "vr={:?}, value={:?}", vrs, values)
     }
 
     /// `fmi2DoStep`; a Discard asks `fmi2Terminated` whether the FMU ended
@@ -248,7 +264,9 @@ impl Instance {
         let step = call!(
             self,
             fmi2DoStep(t, h, 1);
-            "currentCommunicationPoint={t:?}, communicationStepSize={h:?}, noSetFMUStatePriorToCurrentPoint=true"
+            "currentCommunicationPoint={:?}, communicationStepSize={:?}, noSetFMUStatePriorToCurrentPoint=true",
+            t,
+            h
         );
         match step {
             Ok(()) => Ok(Stepped::default()),
@@ -325,27 +343,27 @@ impl Instance {
     }
 
     pub fn set_time(&mut self, t: f64) -> CallResult {
-        call!(self, fmi2SetTime(t); "time={t:?}")
+        call!(self, fmi2SetTime(t); "time={:?}", t)
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
-        call!(self, fmi2SetContinuousStates(x.as_ptr(), x.len()); "x={x:?}")
+        call!(self, fmi2SetContinuousStates(x.as_ptr(), x.len()); "x={:?}", x)
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetContinuousStates(x.as_mut_ptr(), x.len()); "x={x:?}")
+        call!(self, fmi2GetContinuousStates(x.as_mut_ptr(), x.len()); "x={:?}", &*x)
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetDerivatives(dx.as_mut_ptr(), dx.len()); "derivatives={dx:?}")
+        call!(self, fmi2GetDerivatives(dx.as_mut_ptr(), dx.len()); "derivatives={:?}", &*dx)
     }
 
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetEventIndicators(z.as_mut_ptr(), z.len()); "eventIndicators={z:?}")
+        call!(self, fmi2GetEventIndicators(z.as_mut_ptr(), z.len()); "eventIndicators={:?}", &*z)
     }
 
     pub fn get_nominals(&mut self, nominals: &mut [f64]) -> CallResult {
-        call!(self, fmi2GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()); "x_nominal={nominals:?}")
+        call!(self, fmi2GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()); "x_nominal={:?}", &*nominals)
     }
 }
 

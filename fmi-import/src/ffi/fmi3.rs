@@ -85,22 +85,38 @@ pub struct Instance {
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status; where the calls are logged, the arguments after `;` (a
-/// format, as the call log shows them) are logged with the status.
+/// its status. Where the calls are logged, the call is made on a path of
+/// its own, which logs it with the format and arguments after `;`. Each
+/// argument is copied there (`{ arg }`: pass `&*slice` for a mutable
+/// one), so that the log takes no address on the unlogged path and an
+/// unlogged call costs one test of the log more than the call itself.
+///
+/// `f` must be a function [`Library::load`] required, or an optional one
+/// the caller found first ([`Library::exports`]).
 macro_rules! call {
     ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {
         call!($self, $f($($arg),*); "")
     };
-    ($self:ident, $f:ident($($arg:expr),* $(,)?); $($log:tt)+) => {{
-        // SAFETY: the module's argument: a function found at load, the
-        // instance pointer this library returned, arguments as the
-        // signature asks (each array's pointer and length from one slice).
-        let status = unsafe { $self.lib.binding.$f($self.c, $($arg),*) };
-        if let Some(calls) = &$self.calls {
+    ($self:ident, $f:ident($($arg:expr),* $(,)?); $fmt:literal $(, $a:expr)* $(,)?) => {{
+        // SAFETY: the function was found at load (a required one, or an
+        // optional one the caller looked for), so the binding holds it.
+        let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
+        // SAFETY (both calls): the module's argument: the instance pointer
+        // this library returned, arguments as the signature asks (each
+        // array's pointer and length from one slice).
+        let status = if let Some(calls) = &$self.calls {
+            let status = unsafe { f($self.c, $($arg),*) };
             #[allow(clippy::unnecessary_cast)] // u32 already on some targets
-            calls.call(stringify!($f), format_args!($($log)+), status as u32);
-        }
-        check(stringify!($f), status as u32, &$self.sink)
+            let status = status as u32;
+            calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
+            status
+        } else {
+            let status = unsafe { f($self.c, $($arg),*) };
+            #[allow(clippy::unnecessary_cast)] // u32 already on some targets
+            let status = status as u32;
+            status
+        };
+        check(stringify!($f), status, &$self.sink)
     }};
 }
 
@@ -113,12 +129,12 @@ macro_rules! typed {
         #[inline]
         pub fn $get(&mut self, vrs: &[u32], out: &mut [$t]) -> CallResult {
             call!(self, $fget(vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len());
-                "valueReferences={vrs:?}, values={out:?}")
+                "valueReferences={:?}, values={:?}", vrs, &*out)
         }
         #[inline]
         pub fn $set(&mut self, vrs: &[u32], values: &[$t]) -> CallResult {
             call!(self, $fset(vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len());
-                "valueReferences={vrs:?}, values={values:?}")
+                "valueReferences={:?}, values={:?}", vrs, values)
         }
     )*};
 }
@@ -262,7 +278,7 @@ impl Instance {
     pub fn set_string(&mut self, vrs: &[u32], values: &[CString]) -> CallResult {
         let ptrs: Vec<b::fmi3String> = values.iter().map(|s| s.as_ptr()).collect();
         call!(self, fmi3SetString(vrs.as_ptr(), vrs.len(), ptrs.as_ptr(), ptrs.len());
-            "valueReferences={vrs:?}, values={values:?}")
+            "valueReferences={:?}, values={:?}", vrs, values)
     }
 
     /// `n` binary values, copied before any other call can invalidate them.
@@ -346,27 +362,27 @@ impl Instance {
     }
 
     pub fn set_time(&mut self, t: f64) -> CallResult {
-        call!(self, fmi3SetTime(t); "time={t:?}")
+        call!(self, fmi3SetTime(t); "time={:?}", t)
     }
 
     pub fn set_continuous_states(&mut self, x: &[f64]) -> CallResult {
-        call!(self, fmi3SetContinuousStates(x.as_ptr(), x.len()); "continuousStates={x:?}")
+        call!(self, fmi3SetContinuousStates(x.as_ptr(), x.len()); "continuousStates={:?}", x)
     }
 
     pub fn get_continuous_states(&mut self, x: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetContinuousStates(x.as_mut_ptr(), x.len()); "continuousStates={x:?}")
+        call!(self, fmi3GetContinuousStates(x.as_mut_ptr(), x.len()); "continuousStates={:?}", &*x)
     }
 
     pub fn get_derivatives(&mut self, dx: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetContinuousStateDerivatives(dx.as_mut_ptr(), dx.len()); "derivatives={dx:?}")
+        call!(self, fmi3GetContinuousStateDerivatives(dx.as_mut_ptr(), dx.len()); "derivatives={:?}", &*dx)
     }
 
     pub fn get_event_indicators(&mut self, z: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetEventIndicators(z.as_mut_ptr(), z.len()); "eventIndicators={z:?}")
+        call!(self, fmi3GetEventIndicators(z.as_mut_ptr(), z.len()); "eventIndicators={:?}", &*z)
     }
 
     pub fn get_nominals(&mut self, nominals: &mut [f64]) -> CallResult {
-        call!(self, fmi3GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()); "nominals={nominals:?}")
+        call!(self, fmi3GetNominalsOfContinuousStates(nominals.as_mut_ptr(), nominals.len()); "nominals={:?}", &*nominals)
     }
 }
 
