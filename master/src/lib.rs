@@ -16,10 +16,12 @@
 //! (`master::system`, `master::fmu`, ...) for the tests and the binary.
 
 pub mod bench;
+pub mod calls; // --log-fmi-calls
 pub mod campaign;
 pub mod compare;
 pub mod describe; // `gannet-master info`
 pub mod direct;
+pub mod fmu_state; // simulate's --initial- and --final-fmu-state-file
 pub mod information;
 pub mod out;
 pub mod plots;
@@ -129,8 +131,21 @@ pub fn run_system_outcome(
     plots: bool,
     progress: bool,
 ) -> Result<(summary::Summary, RunFiles, cosim::Outcome)> {
+    run_logged(system_file, overrides, out, plots, progress, None)
+}
+
+/// [`run_system_outcome`], every FMI call of every instance logged to
+/// `calls` if given (`run --log-fmi-calls`).
+pub fn run_logged(
+    system_file: &Path,
+    overrides: &system::Overrides,
+    out: &Path,
+    plots: bool,
+    progress: bool,
+    calls: Option<&std::sync::Arc<fmi_import::CallLog>>,
+) -> Result<(summary::Summary, RunFiles, cosim::Outcome)> {
     staging::Staged::check_folder(out)?;
-    let mut sys = system::System::load_with(system_file, overrides)?;
+    let mut sys = system::System::load_logged(system_file, overrides, calls)?;
     let label = system_file.display().to_string();
     let steps = sys.steps();
     let started = cosim::start(&mut sys)?;

@@ -46,6 +46,11 @@ enum Command {
         /// last), in place of the file's `[output] interval`
         #[arg(long, value_name = "N")]
         record_every: Option<usize>,
+        /// Log every FMI call of every instance with its arguments and
+        /// status, one line each, to standard error, or to FILE
+        /// (--log-fmi-calls=FILE, outside the output folder)
+        #[arg(long, num_args = 0..=1, require_equals = true, value_name = "FILE")]
+        log_fmi_calls: Option<Option<PathBuf>>,
     },
     /// List an FMU's variables: causality, variability, type, unit, start, description
     Info(master::describe::Args),
@@ -72,7 +77,7 @@ fn main() -> ExitCode {
         }
     });
     let result = match cli.command {
-        Command::Run { system, out, no_plots, sets, stop_time, step, record_every } => {
+        Command::Run { system, out, no_plots, sets, stop_time, step, record_every, log_fmi_calls } => {
             let stem = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
             let out = out.unwrap_or_else(|| PathBuf::from("results").join(stem));
             let progress = std::io::stdout().is_terminal();
@@ -83,7 +88,10 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            master::run_system(&system, &overrides, &out, !no_plots, progress).map(|(summary, files)| {
+            master::calls::with_calls(&log_fmi_calls, |calls| {
+                master::run_logged(&system, &overrides, &out, !no_plots, progress, calls)
+            })
+            .map(|(summary, files, _)| {
                 master::out!("{}", summary.text());
                 master::outln!("wrote {}", files.csv.display());
                 master::outln!("wrote {}", files.summary.display());

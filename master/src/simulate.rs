@@ -10,7 +10,7 @@
 //! experiment (FMI-LS-REF) and compares ([`crate::reference`]).
 
 use crate::fmu::{Buffer, Causality, Cell, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarInfo, VarType};
-use crate::record::{CsvSink, Kind, Recorder};
+use crate::record::{CsvSink, Kind, Recorder, Trace};
 use anyhow::{anyhow, bail, Context, Result};
 use std::path::{Path, PathBuf};
 
@@ -55,6 +55,23 @@ pub struct Args {
     /// The deviation --check-reference allows, relative to a column's largest value
     #[arg(long, default_value_t = 1e-9, value_name = "TOL")]
     check_tolerance: f64,
+    /// Start time (s) [default: the FMU's default experiment's, else 0]
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
+    start_time: Option<f64>,
+    /// Log every FMI call with its arguments and status, one line each, to
+    /// standard error, or to FILE (--log-fmi-calls=FILE)
+    #[arg(long, num_args = 0..=1, require_equals = true, value_name = "FILE")]
+    log_fmi_calls: Option<Option<PathBuf>>,
+    /// Start from the FMU state serialized in FILE (as fmusim writes it), in
+    /// place of the initialization; give --start-time the state's time
+    #[arg(long, value_name = "FILE")]
+    initial_fmu_state_file: Option<PathBuf>,
+    /// Write the FMU's serialized state to FILE at the end of the run
+    #[arg(long, value_name = "FILE")]
+    final_fmu_state_file: Option<PathBuf>,
+    /// Draw up to 8 outputs over time, one panel each, into FILE.svg and a PNG beside it
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
 }
 
 /// The experiment a run takes: start, stop, step.
@@ -69,7 +86,7 @@ pub struct Experiment {
 /// would accept from a system file. Checked before the FMU is loaded, so
 /// that nothing is written for a refused one.
 fn check_experiment(e: Experiment) -> Result<()> {
-    for (flag, t) in [("--step", e.step), ("--stop-time", e.stop)] {
+    for (flag, t) in [("--step", e.step), ("--stop-time", e.stop), ("--start-time", e.start)] {
         if let Some(why) = cosim::fmu::not_a_time(t) {
             bail!("{flag} {t} {why}");
         }
@@ -78,7 +95,7 @@ fn check_experiment(e: Experiment) -> Result<()> {
         bail!("--step {} must be > 0 (the communication step, in seconds)", e.step);
     }
     if e.stop <= e.start {
-        bail!("--stop-time {} must be > 0 (seconds, after the start {})", e.stop, e.start);
+        bail!("--stop-time {} must be > {} (seconds, after the start)", e.stop, e.start);
     }
     if e.step > e.stop - e.start {
         bail!("--step {} is longer than --stop-time {}: not one step would be taken", e.step, e.stop);
@@ -332,7 +349,17 @@ pub fn set_values(fmu: &mut Fmu, sets: &[String]) -> Result<()> {
 /// Load, set, initialize: what `simulate` and `--check-reference` share.
 /// Structural parameters are set in configuration mode, first.
 pub fn prepare(path: &Path, opts: LoadOptions, sets: &[String]) -> Result<Fmu> {
-    let mut fmu = Fmu::load_with(path, "instance", opts)?;
+    prepare_logged(path, opts, sets, None)
+}
+
+/// [`prepare`], the FMU's calls logged to `calls` if given.
+pub fn prepare_logged(
+    path: &Path,
+    opts: LoadOptions,
+    sets: &[String],
+    calls: Option<&std::sync::Arc<fmi_import::CallLog>>,
+) -> Result<Fmu> {
+    let mut fmu = Fmu::load_logged(path, "instance", opts, calls)?;
     let (structural, other): (Vec<String>, Vec<String>) = sets.iter().cloned().partition(|kv| {
         kv.split_once('=').and_then(|(k, _)| fmu.var(k)).is_some_and(|v| v.causality == Causality::StructuralParameter)
     });
@@ -363,22 +390,48 @@ pub fn main(args: Args) -> Result<()> {
     };
     let opts = LoadOptions { interface, solver, tolerance };
     if args.check_reference {
+        let extras = [
+            (args.log_fmi_calls.is_some(), "--log-fmi-calls"),
+            (args.initial_fmu_state_file.is_some(), "--initial-fmu-state-file"),
+            (args.final_fmu_state_file.is_some(), "--final-fmu-state-file"),
+            (args.plot.is_some(), "--plot"),
+        ];
+        if let Some((_, flag)) = extras.iter().find(|(given, _)| *given) {
+            bail!("--check-reference runs the archive's own experiment: it takes no {flag}");
+        }
         return crate::reference::check(&args.fmu, opts, &args.set, args.check_tolerance);
     }
     // given times checked before anything is loaded
-    for (flag, t) in [("--step", args.step), ("--stop-time", args.stop_time)] {
+    for (flag, t) in [("--step", args.step), ("--stop-time", args.stop_time), ("--start-time", args.start_time)] {
         if let Some(why) = t.and_then(cosim::fmu::not_a_time) {
             bail!("{flag} {} {why}", t.unwrap_or_default());
         }
     }
     let (_, md) = cosim::fmu::open(&args.fmu)?;
-    let e = crate::reference::default_experiment(&md, interface, args.stop_time, args.step, None);
+    let mut e = crate::reference::default_experiment(&md, interface, args.stop_time, args.step, None);
+    e.start = args.start_time.unwrap_or(e.start);
     check_experiment(e)?;
-    let mut fmu = prepare(&args.fmu, opts, &args.set)?;
+    let (initial, last) = (args.initial_fmu_state_file.as_deref(), args.final_fmu_state_file.as_deref());
+    let mut states = crate::fmu_state::Files::check(&args.fmu, &md, interface, initial, last)?;
+    args.plot.as_deref().map(crate::plots::simulate::check).transpose()?;
+    crate::calls::with_calls(&args.log_fmi_calls, |calls| run(&args, opts, e, &mut states, calls))
+}
+
+/// The run of `main`, its FMU's calls logged to `calls` if given.
+fn run(
+    args: &Args,
+    opts: LoadOptions,
+    e: Experiment,
+    states: &mut crate::fmu_state::Files,
+    calls: Option<&std::sync::Arc<fmi_import::CallLog>>,
+) -> Result<()> {
+    let mut fmu = crate::fmu_state::load(&args.fmu, opts, &args.set, states, calls)?;
     let inputs = args.input.as_ref().map(|p| read_inputs(p, &fmu)).transpose()?;
-    fmu.setup(e.start, e.stop)?;
-    let ended_at_start = fmu.exit_initialization()?;
+    let ended_at_start = crate::fmu_state::start(&mut fmu, e, &args.set, states)?;
+    states.stage_final()?;
     let outputs = Outputs::of(&fmu);
+    let plotted = args.plot.as_ref().map(|_| crate::plots::simulate::choose(&fmu, &outputs.columns, &outputs.kinds));
+    let mut trace = Trace::new(outputs.columns.clone());
     // the rows go to a partial file beside --out, moved into place at the
     // end, also after a fault (with the rows up to it); a refusal before
     // here leaves --out as it was
@@ -390,7 +443,11 @@ pub fn main(args: Args) -> Result<()> {
     let name = args.out.clone().unwrap_or_else(|| PathBuf::from("standard output"));
     let mut sink = CsvSink::to_writer(&name, writer, &outputs.columns)?.kinds(outputs.kinds.clone());
     let run_e = if ended_at_start { Experiment { stop: e.start, ..e } } else { e };
-    let simulated = simulate(&mut fmu, run_e, inputs.as_ref(), &mut sink);
+    let simulated = if plotted.is_some() {
+        simulate(&mut fmu, run_e, inputs.as_ref(), &mut (&mut sink, &mut trace))
+    } else {
+        simulate(&mut fmu, run_e, inputs.as_ref(), &mut sink)
+    };
     let flushed = sink.flush();
     drop(sink);
     if let Some(s) = staged {
@@ -398,6 +455,7 @@ pub fn main(args: Args) -> Result<()> {
     }
     let simulated = simulated?;
     flushed?;
+    let state_file = states.write_final(&mut fmu)?;
     fmu.terminate();
     if let Some(t) = simulated.ended_by_fmu.or(ended_at_start.then_some(e.start)) {
         eprintln!("simulate: the FMU ended the simulation at t = {t} s");
@@ -411,6 +469,17 @@ pub fn main(args: Args) -> Result<()> {
             e.start,
             simulated.t_end
         );
+    }
+    if let Some(p) = state_file {
+        crate::outln!("wrote {} (the FMU's state at t = {} s)", p.display(), simulated.t_end);
+    }
+    if let (Some(path), Some((series, of))) = (&args.plot, plotted) {
+        let title = match of {
+            n if n > series.len() => format!("{}: the first {} of its {n} outputs", fmu.model_name, series.len()),
+            _ => format!("{}: its outputs", fmu.model_name),
+        };
+        let p = crate::plots::simulate::draw(path, &title, &trace, &series)?;
+        crate::outln!("wrote {} and its .png", p.display());
     }
     Ok(())
 }

@@ -12,6 +12,7 @@
 
 pub mod estimation;
 pub mod notation;
+pub mod simulate;
 pub mod style;
 
 use crate::record::Trace;
