@@ -7,7 +7,7 @@
 //! anything leaves FILE as it was.
 
 use crate::staging::Staged;
-use anyhow::{Context, Result};
+use anyhow::{bail, Context, Result};
 use fmi_import::CallLog;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -62,4 +62,21 @@ pub fn with_calls<T>(target: &Target, command: impl FnOnce(Option<&Arc<CallLog>>
     let calls = Calls::open(file.as_deref())?;
     let result = command(Some(&calls.log));
     calls.finish(result)
+}
+
+/// Refuse a call log inside `out`, the output folder a run replaces whole.
+pub fn outside(target: &Target, out: &Path) -> Result<()> {
+    let Some(Some(file)) = target else { return Ok(()) };
+    let (f, o) = (std::path::absolute(file), std::path::absolute(out));
+    if let (Ok(f), Ok(o)) = (f, o) {
+        if f.starts_with(&o) {
+            bail!(
+                "--log-fmi-calls {}: is inside the output folder {}, which the run replaces whole: \
+                 give a file outside it",
+                file.display(),
+                out.display()
+            );
+        }
+    }
+    Ok(())
 }

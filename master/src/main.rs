@@ -88,6 +88,10 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
+            if let Err(e) = master::calls::outside(&log_fmi_calls, &out) {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
             master::calls::with_calls(&log_fmi_calls, |calls| {
                 master::run_logged(&system, &overrides, &out, !no_plots, progress, calls)
             })

@@ -150,6 +150,12 @@ fn the_call_log_of_our_plant_shows_the_values_set_and_of_a_run_every_instance() 
     // the values that cross a connection: the plant's outputs got, set on the autopilot
     assert!(calls.contains("[plant] fmi2GetReal(vr=[") && calls.contains("[autopilot] fmi2SetReal(vr=["), "{calls}");
     assert!(out.join("results.csv").exists());
+    // a log inside the output folder, which the run replaces whole: refused
+    let inside = format!("--log-fmi-calls={}", out.join("calls.txt").display());
+    let r = master(&["run", "--no-plots", &inside, "--stop-time", "0.02", "--out", s(&out), s(&system)]);
+    assert_eq!(r.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains("is inside the output folder") && !out.join("calls.txt").exists(), "{err}");
 }
 
 #[test]
