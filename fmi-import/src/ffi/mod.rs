@@ -14,7 +14,8 @@
 //! One argument of safety for everything here: a [`Library`] is loaded
 //! only after its headers were checked (`crate::binaries`: format,
 //! architecture, every segment within the file) and after every function
-//! the chosen interface needs was found in it; each call then passes what
+//! the chosen interface needs was found in it (an optional one, the FMU
+//! state's, is looked for before each call); each call then passes what
 //! the standard's C signature asks for: the instance pointer the FMU
 //! returned, and for each array a pointer and its length taken from the
 //! same Rust slice. What the FMU does with them is the FMU's to get right.
