@@ -30,4 +30,4 @@ pub mod system;
 
 pub use error::{Error, Result, ValueFault};
 pub use stepping::{columns, run, run_with, start, Clock, Ended, EndedBy, Outcome, Started, Stimulus, INTERRUPTED};
-pub use system::{Experiment, ExperimentFault, Field};
+pub use system::{Experiment, ExperimentFault, Field, Restore, States};

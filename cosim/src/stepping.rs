@@ -85,6 +85,10 @@ pub struct Ended<R = ()> {
     pub parameters: BTreeMap<String, f64>,
     /// The communication points at which events were applied.
     pub event_times: Vec<f64>,
+    /// The lone FMU's serialized state at the end, before `Terminate`,
+    /// where the system asked for it ([`crate::States::save`]) and the run
+    /// had no fault: the bytes, or why the FMU could not give them.
+    pub state: Option<Result<Vec<u8>>>,
 }
 
 /// A run with its rows in memory: what [`run`] returns.
@@ -93,8 +97,9 @@ pub type Outcome = Ended<Trace>;
 impl Ended {
     /// The same end, with the rows kept.
     fn with_trace(self, trace: Trace) -> Outcome {
-        let Ended { trace: (), stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times } = self;
-        Outcome { trace, stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times }
+        let Ended { trace: (), stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times, state } =
+            self;
+        Outcome { trace, stopped_by_condition, ended_by, t_end, steps, error, parameters, event_times, state }
     }
 }
 
@@ -163,6 +168,10 @@ pub struct Started<'s> {
 /// A refusal terminates the FMUs it left initialized (a failure to, a
 /// warning): nothing is left for the caller to end.
 pub fn start(sys: &mut System) -> Result<Started<'_>> {
+    if sys.states.any() && sys.fmus.len() != 1 {
+        let why = format!("a state is saved or restored for one FMU alone; the system has {}", sys.fmus.len());
+        return Err(Error::Schedule(why));
+    }
     let begun = (|| {
         exchange::configure(sys)?;
         let transfers: Vec<Transfer> =
@@ -410,7 +419,11 @@ impl Started<'_> {
                 })
                 .unwrap_or_else(|| Ok(Stop::at(stepper.clock.time(n_max), n_max))),
         };
-        // the one way out
+        // the one way out: the state saved, if asked for, before Terminate
+        let state = match &stepped {
+            Ok(Stop { error: None, .. }) if stepper.sys.states.save => Some(stepper.sys.fmus[0].serialize_state()),
+            _ => None,
+        };
         let terminated = terminate_all(&mut stepper.sys.fmus);
         let flushed = recorder.flush();
         let mut stop = match stepped {
@@ -437,6 +450,7 @@ impl Started<'_> {
             error: stop.error,
             parameters,
             event_times: stepper.event_times,
+            state,
         })
     }
 }

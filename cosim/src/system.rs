@@ -4,6 +4,7 @@
 
 use crate::error::{Error, Result};
 use crate::fmu::{Fmu, LoadOptions, Tolerance, Value, VarInfo, VarType};
+use fmi_import::CallLog;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use system_format::{resolve_with, Model, Source, SystemFile};
@@ -43,6 +44,40 @@ pub struct System {
     /// Integer and Boolean columns of results.csv as reals (`[output]
     /// discrete_as_reals`).
     pub discrete_as_reals: bool,
+    /// A lone FMU's state carried across runs (`simulate`'s state files).
+    pub states: States,
+}
+
+/// A lone FMU's state carried from one run to the next, as its own
+/// serialized bytes (`simulate --initial-fmu-state-file` and
+/// `--final-fmu-state-file`). Only for a system of one FMU
+/// ([`System::of_one`]); [`crate::start`] refuses it for more.
+#[derive(Debug, Clone, Default)]
+pub struct States {
+    /// Restore this state in place of the configuration and the
+    /// initialization ([`crate::start`]): the FMU is put in it (it holds
+    /// the mode it was saved in), then the parameters are set.
+    pub restore: Option<Restore>,
+    /// Save the FMU's state at the end of a run without a fault, before
+    /// it is terminated ([`crate::Ended::state`]). The FMU is then given
+    /// no stop time at its set-up: the state holds it, and a run from the
+    /// state may go on past this run's end.
+    pub save: bool,
+}
+
+/// A saved state to restore, and where it was given (a file, a flag):
+/// the prefix of a message about restoring it.
+#[derive(Debug, Clone)]
+pub struct Restore {
+    pub bytes: Vec<u8>,
+    pub origin: String,
+}
+
+impl States {
+    /// Anything asked of the FMU's state.
+    pub fn any(&self) -> bool {
+        self.restore.is_some() || self.save
+    }
 }
 
 /// The experiment a run takes: start, stop and communication step (s).
@@ -119,6 +154,12 @@ impl System {
     /// [`System::load`], with values given outside the file (`--set`,
     /// `--stop-time`) in place of the file's.
     pub fn load_with(path: &Path, overrides: &Overrides) -> Result<System> {
+        Self::load_logged(path, overrides, None)
+    }
+
+    /// [`System::load_with`], every FMI call of every instance logged to
+    /// `calls` if given (`--log-fmi-calls`).
+    pub fn load_logged(path: &Path, overrides: &Overrides, calls: Option<&std::sync::Arc<CallLog>>) -> Result<System> {
         let (file, text) = SystemFile::read(path)?;
         let src = Source { path, text: &text };
         file.times(&src)?; // before any FMU is opened
@@ -127,10 +168,8 @@ impl System {
         for spec in file.instance_specs(&src)? {
             let tolerance = spec.tolerance.map_or_else(Tolerance::default, |v| Tolerance { rtol: v, atol: v });
             let opts = LoadOptions { interface: spec.interface, solver: spec.solver, tolerance };
-            let fmu = Fmu::load_with(&base.join(&spec.fmu), &spec.name, opts).map_err(|e| Error::Instance {
-                at: spec.fmu_at.clone(),
-                instance: spec.name.clone(),
-                error: Box::new(e),
+            let fmu = Fmu::load_logged(&base.join(&spec.fmu), &spec.name, opts, calls).map_err(|e| {
+                Error::Instance { at: spec.fmu_at.clone(), instance: spec.name.clone(), error: Box::new(e) }
             })?;
             fmus.push(fmu);
         }
@@ -180,6 +219,7 @@ impl System {
             events,
             record_every: r.record_every,
             discrete_as_reals: r.discrete_as_reals,
+            states: States::default(),
         })
     }
 
@@ -210,6 +250,7 @@ impl System {
             events: Vec::new(),
             record_every: 1,
             discrete_as_reals: false,
+            states: States::default(),
         })
     }
 

@@ -51,6 +51,11 @@ enum Command {
         /// last), in place of the file's `[output] interval`
         #[arg(long, value_name = "N")]
         record_every: Option<usize>,
+        /// Log every FMI call of every instance with its arguments and
+        /// status, one line each, to standard error, or to FILE
+        /// (--log-fmi-calls=FILE, outside the output folder)
+        #[arg(long, num_args = 0..=1, require_equals = true, value_name = "FILE")]
+        log_fmi_calls: Option<Option<PathBuf>>,
     },
     /// List an FMU's variables: causality, variability, type, unit, start, description
     Info(master::describe::Args),
@@ -89,7 +94,7 @@ fn main() -> ExitCode {
             let args = ["gannet-master".to_string()].into_iter().chain(command).chain(["--help".to_string()]);
             Cli::try_parse_from(args).map(|_| ()).map_err(|e| e.exit())
         }
-        Command::Run { system, out, no_plots, no_titles, sets, stop_time, step, record_every } => {
+        Command::Run { system, out, no_plots, no_titles, sets, stop_time, step, record_every, log_fmi_calls } => {
             master::plots::style::set_titles(!no_titles);
             let stem = system.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "run".into());
             let out = out.unwrap_or_else(|| PathBuf::from("results").join(stem));
@@ -101,7 +106,14 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            master::run_system(&system, &overrides, &out, !no_plots, progress).map(|(summary, files)| {
+            if let Err(e) = master::calls::outside(&log_fmi_calls, &out) {
+                eprintln!("error: {e}");
+                return ExitCode::FAILURE;
+            }
+            master::calls::with_calls(&log_fmi_calls, |calls| {
+                master::run_logged(&system, &overrides, &out, !no_plots, progress, calls)
+            })
+            .map(|(summary, files, _)| {
                 master::out!("{}", summary.text());
                 master::outln!("wrote {}", files.csv.display());
                 master::outln!("wrote {}", files.summary.display());

@@ -247,8 +247,10 @@ pub fn check(path: &Path, mut opts: LoadOptions, sets: &[String], tolerance: f64
         experiment: e,
         input: r.stimuli.as_deref(),
         hold_inputs: false,
+        calls: None,
+        states: cosim::States::default(),
     };
-    let (trace, columns, ended) = run_one(&one, |c| Ok(Trace::new(c.names.clone()).with_cells()))?;
+    let (trace, columns, ended) = run_one(&one, |c, _| Ok(Trace::new(c.names.clone()).with_cells()))?;
     let ended = ended?;
     if let Some(e) = ended.error {
         return Err(e.into());
