@@ -4,7 +4,7 @@
 use super::calls_log::{CStrings, CallLogger};
 use super::log::{gannet_fmi2_logger, LogSink};
 use super::{
-    c_string, check, copied, CallError, CallResult, EventInfo, FmuState, Health, Kind, LoadError, Status, Stepped,
+    c_string, check, copied, CallError, CallResult, EventInfo, FmuState, Gate, Health, Kind, LoadError, Status, Stepped,
 };
 use fmi_sys::fmi2 as b;
 use std::ffi::CString;
@@ -64,23 +64,25 @@ pub struct Instance {
     lib: Arc<Library>,
     c: b::fmi2Component,
     sink: Box<LogSink>,
-    /// What the instance may still be called for (no call after Fatal).
-    health: Health,
+    /// What the instance may still be called for (no call after Fatal),
+    /// and whether its calls are logged, in one byte.
+    gate: Gate,
     _callbacks: Box<b::fmi2CallbackFunctions>,
     _strings: [CString; 3],
     /// fmi2Boolean scratch for Boolean get/set.
     booleans: Vec<b::fmi2Boolean>,
-    /// Where the calls are logged, if they are (`None`: one test a call).
+    /// Where the calls are logged, if they are (the gate says so).
     calls: Option<Box<CallLogger>>,
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// Call `f` of the instance's library with the instance first, and check
-/// its status; a call the instance's [`Health`] does not allow is refused
-/// without reaching the FMU. Where the calls are logged, the call is made
-/// on a path of its own, which logs it with the format and arguments after
+/// its status. The instance's [`Gate`] is one byte, zero only when the
+/// instance is healthy and its calls are not logged: the loop's calls test
+/// that byte alone. Any other call takes the slow path: a call the
+/// instance's [`Health`] does not allow is refused without reaching the
+/// FMU, and a logged call is logged with the format and arguments after
 /// `;`. Each argument is copied there (`{ arg }`: pass `&*slice` for a
-/// mutable one), so that the log takes no address on the unlogged path.
+/// mutable one), so that the log takes no address on the fast path.
 ///
 /// `f` must be a function [`Library::load`] required, or an optional one
 /// the caller found first ([`Library::exports`]).
@@ -89,28 +91,30 @@ macro_rules! call {
         call!($self, $f($($arg),*); "")
     };
     ($self:ident, $f:ident($($arg:expr),* $(,)?); $fmt:literal $(, $a:expr)* $(,)?) => {{
-        match $self.health.refuse(stringify!($f)) {
-            Some(refused) => Err(refused),
-            None => {
-                // SAFETY: the function was found at load (a required one, or
-                // an optional one the caller looked for), so the binding holds it.
-                let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
-                // SAFETY (both calls): the module's argument: the instance
-                // pointer this library returned, arguments as the signature
-                // asks (each array's pointer and length from one slice).
-                let status = if let Some(calls) = &$self.calls {
+        // SAFETY: the function was found at load (a required one, or an
+        // optional one the caller looked for), so the binding holds it.
+        let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
+        if $self.gate.fast() {
+            // SAFETY: the module's argument: the instance pointer this
+            // library returned, arguments as the signature asks (each
+            // array's pointer and length from one slice).
+            let status = unsafe { f($self.c, $($arg),*) };
+            #[allow(clippy::unnecessary_cast)] // u32 already on some targets
+            let status = status as u32;
+            check(stringify!($f), status, &$self.sink, &mut $self.gate)
+        } else {
+            match $self.gate.health().refuse(stringify!($f)) {
+                Some(refused) => Err(refused),
+                None => {
+                    // SAFETY: as on the fast path.
                     let status = unsafe { f($self.c, $($arg),*) };
                     #[allow(clippy::unnecessary_cast)] // u32 already on some targets
                     let status = status as u32;
-                    calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
-                    status
-                } else {
-                    let status = unsafe { f($self.c, $($arg),*) };
-                    #[allow(clippy::unnecessary_cast)] // u32 already on some targets
-                    let status = status as u32;
-                    status
-                };
-                check(stringify!($f), status, &$self.sink, &mut $self.health)
+                    if let Some(calls) = &$self.calls {
+                        calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
+                    }
+                    check(stringify!($f), status, &$self.sink, &mut $self.gate)
+                }
             }
         }
     }};
@@ -174,7 +178,7 @@ impl Instance {
             lib,
             c,
             sink,
-            health: Health::Healthy,
+            gate: Gate::new(calls.is_some()),
             _callbacks: callbacks,
             _strings: strings,
             booleans: Vec::new(),
@@ -212,40 +216,40 @@ impl Instance {
     /// instance healthy again.
     pub fn reset(&mut self) -> CallResult {
         call!(self, fmi2Reset())?;
-        self.health = Health::Healthy;
+        self.gate.set(Health::Healthy);
         Ok(())
     }
 
     /// What the instance may still be called for.
     pub fn health(&self) -> Health {
-        self.health
+        self.gate.health()
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
         call!(self, fmi2GetReal(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={:?}, value={:?}", vrs, &*out)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
         call!(self, fmi2SetReal(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={:?}, value={:?}", vrs, values)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
         call!(self, fmi2GetInteger(vrs.as_ptr(), vrs.len(), out.as_mut_ptr()); "vr={:?}, value={:?}", vrs, &*out)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> CallResult {
         debug_assert_eq!(vrs.len(), values.len());
         call!(self, fmi2SetInteger(vrs.as_ptr(), vrs.len(), values.as_ptr()); "vr={:?}, value={:?}", vrs, values)
     }
 
-    #[inline]
+    #[inline(always)]
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult {
         debug_assert_eq!(vrs.len(), out.len());
         if self.booleans.len() < vrs.len() {
@@ -289,7 +293,7 @@ impl Instance {
 
     /// `fmi2DoStep`; a Discard asks `fmi2Terminated` whether the FMU ended
     /// the simulation (then it is no error) and where it stopped.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         let step = call!(
             self,
@@ -400,7 +404,7 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         // no call at all after Fatal, not even this one
-        if self.health.may_free() {
+        if self.gate.health().may_free() {
             // SAFETY: the module's argument; the instance is not used again.
             unsafe { self.lib.binding.fmi2FreeInstance(self.c) };
             if let Some(calls) = &self.calls {

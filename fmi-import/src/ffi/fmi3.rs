@@ -4,7 +4,7 @@
 use super::calls_log::{CStrings, CallLogger, Sizes};
 use super::log::{fmi3_message, LogSink};
 use super::{
-    c_string, check, copied, CallError, CallResult, EventInfo, FmuState, Health, Kind, LoadError, Status, Stepped,
+    c_string, check, copied, CallError, CallResult, EventInfo, FmuState, Gate, Health, Kind, LoadError, Status, Stepped,
 };
 use fmi_sys::fmi3 as b;
 use std::ffi::CString;
@@ -82,18 +82,21 @@ pub struct Instance {
     lib: Arc<Library>,
     c: b::fmi3Instance,
     sink: Box<LogSink>,
-    /// What the instance may still be called for (no call after Fatal).
-    health: Health,
-    /// Where the calls are logged, if they are (`None`: one test a call).
+    /// What the instance may still be called for (no call after Fatal),
+    /// and whether its calls are logged, in one byte.
+    gate: Gate,
+    /// Where the calls are logged, if they are (the gate says so).
     calls: Option<Box<CallLogger>>,
 }
 
 /// Call `f` of the instance's library with the instance first, and check
-/// its status; a call the instance's [`Health`] does not allow is refused
-/// without reaching the FMU. Where the calls are logged, the call is made
-/// on a path of its own, which logs it with the format and arguments after
+/// its status. The instance's [`Gate`] is one byte, zero only when the
+/// instance is healthy and its calls are not logged: the loop's calls test
+/// that byte alone. Any other call takes the slow path: a call the
+/// instance's [`Health`] does not allow is refused without reaching the
+/// FMU, and a logged call is logged with the format and arguments after
 /// `;`. Each argument is copied there (`{ arg }`: pass `&*slice` for a
-/// mutable one), so that the log takes no address on the unlogged path.
+/// mutable one), so that the log takes no address on the fast path.
 ///
 /// `f` must be a function [`Library::load`] required, or an optional one
 /// the caller found first ([`Library::exports`]).
@@ -102,28 +105,30 @@ macro_rules! call {
         call!($self, $f($($arg),*); "")
     };
     ($self:ident, $f:ident($($arg:expr),* $(,)?); $fmt:literal $(, $a:expr)* $(,)?) => {{
-        match $self.health.refuse(stringify!($f)) {
-            Some(refused) => Err(refused),
-            None => {
-                // SAFETY: the function was found at load (a required one, or
-                // an optional one the caller looked for), so the binding holds it.
-                let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
-                // SAFETY (both calls): the module's argument: the instance
-                // pointer this library returned, arguments as the signature
-                // asks (each array's pointer and length from one slice).
-                let status = if let Some(calls) = &$self.calls {
+        // SAFETY: the function was found at load (a required one, or an
+        // optional one the caller looked for), so the binding holds it.
+        let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
+        if $self.gate.fast() {
+            // SAFETY: the module's argument: the instance pointer this
+            // library returned, arguments as the signature asks (each
+            // array's pointer and length from one slice).
+            let status = unsafe { f($self.c, $($arg),*) };
+            #[allow(clippy::unnecessary_cast)] // u32 already on some targets
+            let status = status as u32;
+            check(stringify!($f), status, &$self.sink, &mut $self.gate)
+        } else {
+            match $self.gate.health().refuse(stringify!($f)) {
+                Some(refused) => Err(refused),
+                None => {
+                    // SAFETY: as on the fast path.
                     let status = unsafe { f($self.c, $($arg),*) };
                     #[allow(clippy::unnecessary_cast)] // u32 already on some targets
                     let status = status as u32;
-                    calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
-                    status
-                } else {
-                    let status = unsafe { f($self.c, $($arg),*) };
-                    #[allow(clippy::unnecessary_cast)] // u32 already on some targets
-                    let status = status as u32;
-                    status
-                };
-                check(stringify!($f), status, &$self.sink, &mut $self.health)
+                    if let Some(calls) = &$self.calls {
+                        calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
+                    }
+                    check(stringify!($f), status, &$self.sink, &mut $self.gate)
+                }
             }
         }
     }};
@@ -135,12 +140,12 @@ mod state;
 /// every listed variable (arrays whole), `values.len()` of them.
 macro_rules! typed {
     ($($get:ident $set:ident $fget:ident $fset:ident $t:ty;)*) => {$(
-        #[inline]
+        #[inline(always)]
         pub fn $get(&mut self, vrs: &[u32], out: &mut [$t]) -> CallResult {
             call!(self, $fget(vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len());
                 "valueReferences={:?}, values={:?}", vrs, &*out)
         }
-        #[inline]
+        #[inline(always)]
         pub fn $set(&mut self, vrs: &[u32], values: &[$t]) -> CallResult {
             call!(self, $fset(vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len());
                 "valueReferences={:?}, values={:?}", vrs, values)
@@ -221,7 +226,7 @@ impl Instance {
         if c.is_null() {
             return Err(LoadError::Instantiate { call, reason: sink.take_errors() });
         }
-        Ok(Instance { lib, c, sink, health: Health::Healthy, calls })
+        Ok(Instance { lib, c, sink, gate: Gate::new(calls.is_some()), calls })
     }
 
     /// The messages this instance logged.
@@ -260,13 +265,13 @@ impl Instance {
     /// instance healthy again.
     pub fn reset(&mut self) -> CallResult {
         call!(self, fmi3Reset())?;
-        self.health = Health::Healthy;
+        self.gate.set(Health::Healthy);
         Ok(())
     }
 
     /// What the instance may still be called for.
     pub fn health(&self) -> Health {
-        self.health
+        self.gate.health()
     }
 
     typed! {
@@ -330,7 +335,7 @@ impl Instance {
     /// made with `earlyReturnAllowed = false`: an early return without
     /// `terminateSimulation` is an error (as fmusim has it), naming where
     /// the FMU stopped.
-    #[inline]
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> CallResult<Stepped> {
         let (mut event, mut terminate, mut early, mut last) = (false, false, false, t + h);
         call!(
@@ -413,7 +418,7 @@ impl Instance {
 impl Drop for Instance {
     fn drop(&mut self) {
         // no call at all after Fatal, not even this one
-        if self.health.may_free() {
+        if self.gate.health().may_free() {
             // SAFETY: the module's argument; the instance is not used again.
             unsafe { self.lib.binding.fmi3FreeInstance(self.c) };
             if let Some(calls) = &self.calls {

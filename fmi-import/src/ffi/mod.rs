@@ -179,8 +179,8 @@ pub enum Health {
 }
 
 impl Health {
-    /// The error of a call the instance may not take now, if it may not.
-    /// Inlined: a healthy instance pays one comparison.
+    /// The error of a call the instance may not take now, if it may not
+    /// (on `call!`'s slow path: a logged instance, or one not healthy).
     #[inline(always)]
     fn refuse(self, call: &'static str) -> Option<CallError> {
         if self == Health::Healthy {
@@ -211,28 +211,69 @@ impl Health {
     }
 }
 
+/// An instance's [`Health`] and whether its calls are logged, in one byte
+/// that is zero only for a healthy instance whose calls are not logged:
+/// the loop's calls test that byte alone, and everything else (a call to
+/// refuse, a call to log) takes the slow path of `call!`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Gate(u8);
+
+impl Gate {
+    const FAILED: u8 = 1;
+    const DEAD: u8 = 2;
+    const LOGGED: u8 = 4;
+
+    /// A healthy instance's, its calls logged or not.
+    pub(crate) fn new(logged: bool) -> Gate {
+        Gate(if logged { Self::LOGGED } else { 0 })
+    }
+
+    /// Healthy and not logged: the call goes straight to the FMU.
+    #[inline(always)]
+    pub(crate) fn fast(self) -> bool {
+        self.0 == 0
+    }
+
+    pub(crate) fn health(self) -> Health {
+        match self.0 & (Self::FAILED | Self::DEAD) {
+            0 => Health::Healthy,
+            Self::FAILED => Health::Failed,
+            _ => Health::Dead,
+        }
+    }
+
+    pub(crate) fn set(&mut self, health: Health) {
+        let bits = match health {
+            Health::Healthy => 0,
+            Health::Failed => Self::FAILED,
+            Health::Dead => Self::DEAD,
+        };
+        self.0 = (self.0 & Self::LOGGED) | bits;
+    }
+}
+
 /// OK and Warning go on (a warning was logged); anything else is an error
 /// with what the instance logged, and Error or Fatal also changes what
 /// the instance may take next ([`Health`]). Inlined into every call, the
 /// error built out of line: the loop's calls pay one comparison each.
 #[inline(always)]
-fn check(call: &'static str, status: u32, sink: &LogSink, health: &mut Health) -> CallResult {
+fn check(call: &'static str, status: u32, sink: &LogSink, gate: &mut Gate) -> CallResult {
     if status <= 1 {
         Ok(())
     } else {
-        Err(failed(call, status, sink, health))
+        Err(failed(call, status, sink, gate))
     }
 }
 
 #[cold]
 #[inline(never)]
-fn failed(call: &'static str, status: u32, sink: &LogSink, health: &mut Health) -> CallError {
+fn failed(call: &'static str, status: u32, sink: &LogSink, gate: &mut Gate) -> CallError {
     let status = Status::from_number(status);
     match status {
         Status::Ok | Status::Warning | Status::Discard => {}
         // (a Dead instance makes no call: refused before it)
-        Status::Error | Status::Pending => *health = Health::Failed,
-        Status::Fatal | Status::Unknown(_) => *health = Health::Dead,
+        Status::Error | Status::Pending => gate.set(Health::Failed),
+        Status::Fatal | Status::Unknown(_) => gate.set(Health::Dead),
     }
     CallError { call, status, reason: sink.take_errors() }
 }
@@ -296,4 +337,29 @@ unsafe fn copied(p: *const std::os::raw::c_char) -> String {
     }
     // SAFETY: as the caller guarantees, a valid C string.
     unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Gate, Health};
+
+    #[test]
+    fn the_gate_is_open_only_for_a_healthy_unlogged_instance_and_keeps_the_log_bit() {
+        assert!(Gate::new(false).fast());
+        let mut logged = Gate::new(true);
+        assert!(!logged.fast());
+        assert_eq!(logged.health(), Health::Healthy);
+        for h in [Health::Failed, Health::Dead, Health::Healthy] {
+            logged.set(h);
+            assert_eq!(logged.health(), h);
+            assert!(!logged.fast(), "{h:?}: still logged");
+        }
+        let mut plain = Gate::new(false);
+        plain.set(Health::Failed);
+        assert!(!plain.fast());
+        plain.set(Health::Dead);
+        assert_eq!(plain.health(), Health::Dead);
+        plain.set(Health::Healthy);
+        assert!(plain.fast(), "healthy again after a reset");
+    }
 }
