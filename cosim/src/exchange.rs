@@ -65,7 +65,12 @@ pub fn kinds(sys: &System) -> Vec<Kind> {
 
 /// Structural parameters first, in configuration mode (FMI 3.0), then the
 /// arrays sized from them and the ports' variables brought up to date.
+/// Not for a state restored in place of the initialization
+/// ([`crate::system::States`]): every parameter is set after it.
 pub fn configure(sys: &mut System) -> Result<()> {
+    if sys.states.restore.is_some() {
+        return Ok(());
+    }
     for f in 0..sys.fmus.len() {
         let structural: Vec<(Port, Value)> = sys
             .parameters
@@ -85,8 +90,9 @@ pub fn configure(sys: &mut System) -> Result<()> {
             structural.iter().filter_map(|(p, v)| Some((p.var.vr, v.as_f64().filter(|x| *x >= 0.0)? as u64))).collect();
         sys.fmus[f].resize_arrays(&|vr| sizes.get(&vr).copied());
     }
+    // by name: an alias (another name of the same value reference) stays itself
     let refresh = |fmus: &[Fmu], p: &mut Port| {
-        if let Some(v) = fmus[p.fmu].vars.iter().find(|v| v.vr == p.var.vr && v.ty == p.var.ty) {
+        if let Some(v) = fmus[p.fmu].vars.iter().find(|v| v.name == p.var.name) {
             p.var = v.clone();
         }
     };
@@ -116,25 +122,16 @@ fn set_given(sys: &mut System, port: &Port, value: &Value) -> Result<()> {
 }
 
 /// Set the other parameters, then set up, enter and exit initialization
-/// mode. The Float64 parameters of every instance after initialization, by
-/// `instance.name` (the "true values" for the summary), and the instance
-/// that ended the simulation during initialization, if one did.
+/// mode (or restore the lone FMU's state, then set every parameter:
+/// [`crate::system::States`]). The Float64 parameters of every instance
+/// after initialization, by `instance.name` (the "true values" for the
+/// summary), and the instance that ended the simulation during
+/// initialization, if one did.
 pub fn initialize(sys: &mut System) -> Result<(BTreeMap<String, f64>, Option<usize>)> {
-    for (port, value) in sys.parameters.clone() {
-        if port.var.causality != Causality::StructuralParameter {
-            set_given(sys, &port, &value)?;
-        }
-    }
-    let (start, stop) = (sys.start_time, sys.stop_time);
-    for f in &mut sys.fmus {
-        f.setup(start, stop)?;
-    }
-    let mut ended = None;
-    for (i, f) in sys.fmus.iter_mut().enumerate() {
-        if f.exit_initialization()? && ended.is_none() {
-            ended = Some(i);
-        }
-    }
+    let ended = match sys.states.restore.take() {
+        Some(saved) => restore(sys, saved)?,
+        None => initialize_fmus(sys)?,
+    };
     let mut params = BTreeMap::new();
     for f in &mut sys.fmus {
         let reals: Vec<_> = f
@@ -151,6 +148,45 @@ pub fn initialize(sys: &mut System) -> Result<(BTreeMap<String, f64>, Option<usi
         }
     }
     Ok((params, ended))
+}
+
+/// The parameters but the structural ones, then every FMU set up (without
+/// a stop time where its state is saved at the end), through
+/// initialization mode; the first instance that ended the simulation there.
+fn initialize_fmus(sys: &mut System) -> Result<Option<usize>> {
+    for (port, value) in sys.parameters.clone() {
+        if port.var.causality != Causality::StructuralParameter {
+            set_given(sys, &port, &value)?;
+        }
+    }
+    let (start, stop, save) = (sys.start_time, sys.stop_time, sys.states.save);
+    for f in &mut sys.fmus {
+        if save {
+            f.setup_without_stop(start)?;
+        } else {
+            f.setup(start, stop)?;
+        }
+    }
+    let mut ended = None;
+    for (i, f) in sys.fmus.iter_mut().enumerate() {
+        if f.exit_initialization()? && ended.is_none() {
+            ended = Some(i);
+        }
+    }
+    Ok(ended)
+}
+
+/// The lone FMU put in the saved state (a refusal named where the state
+/// was given), then every parameter set (one the FMU no longer takes is
+/// its error, named where it was given).
+fn restore(sys: &mut System, saved: crate::system::Restore) -> Result<Option<usize>> {
+    let ended = sys.fmus[0]
+        .restore_state(&saved.bytes)
+        .map_err(|error| Error::Given { origin: saved.origin, error: Box::new(error) })?;
+    for (port, value) in sys.parameters.clone() {
+        set_given(sys, &port, &value)?;
+    }
+    Ok(ended.then_some(0))
 }
 
 /// Set the inputs of an event; a refusal names where the file gave it.

@@ -23,7 +23,7 @@ pub mod ffi;
 pub mod zipdir;
 
 pub use archive::{Archive, ArchiveError, Library};
-pub use ffi::{CallError, CallResult, EventInfo, Health, Kind, LoadError, LogSink, Status, Stepped};
+pub use ffi::{CallError, CallLog, CallResult, EventInfo, FmuState, Health, Kind, LoadError, LogSink, Status, Stepped};
 
 /// The two standards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]

@@ -19,13 +19,21 @@
 //! that ends the simulation ends it: its last row, and a line saying so,
 //! exit status 0. `--check-reference` replays the FMU's own reference
 //! experiment (FMI-LS-REF) and compares ([`crate::reference`]).
+//!
+//! As fmusim 0.8: `--log-fmi-calls` ([`crate::calls`]), the state files
+//! ([`crate::fmu_state`]: a saved state restored in place of the
+//! initialization, the final state saved before `Terminate`, both by the
+//! engine, [`cosim::States`]), `--start-time`, and `--plot` (drawn from
+//! the rows, kept in a trace beside the CSV: [`crate::plots::simulate`]).
 
 use crate::fmu::{Buffer, Causality, Fmu, Interface, LoadOptions, Solver, Tolerance, Value, VarInfo, VarType};
-use crate::record::{CsvSink, Kind, Recorder};
+use crate::record::{CsvSink, Kind, Recorder, Trace};
 use crate::system::{Port, System};
 use anyhow::{anyhow, bail, Context, Result};
 use cosim::{Ended, Experiment, Field};
+use fmi_import::CallLog;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -53,6 +61,23 @@ pub struct Args {
     /// FMU's fixed internal step, else the run / 500]
     #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
     step: Option<f64>,
+    /// Start time (s) [default: the FMU's default experiment's, else 0]
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
+    start_time: Option<f64>,
+    /// Log every FMI call with its arguments and status, one line each, to
+    /// standard error, or to FILE (--log-fmi-calls=FILE)
+    #[arg(long, num_args = 0..=1, require_equals = true, value_name = "FILE")]
+    log_fmi_calls: Option<Option<PathBuf>>,
+    /// Start from the FMU state serialized in FILE (as fmusim writes it), in
+    /// place of the initialization; give --start-time the state's time
+    #[arg(long, value_name = "FILE")]
+    initial_fmu_state_file: Option<PathBuf>,
+    /// Write the FMU's serialized state to FILE at the end of the run
+    #[arg(long, value_name = "FILE")]
+    final_fmu_state_file: Option<PathBuf>,
+    /// Draw up to 8 outputs over time, one panel each, into FILE.svg and a PNG beside it
+    #[arg(long, value_name = "FILE.svg")]
+    plot: Option<PathBuf>,
     /// Set a parameter or input start value: name=value (repeatable; an
     /// array's elements with spaces between)
     #[arg(long = "set", value_name = "NAME=VALUE")]
@@ -80,10 +105,12 @@ pub struct Args {
 }
 
 /// The engine's one check of the experiment, its fault named by the flag
-/// that gives the number (or the model description, for the start).
-pub fn check_experiment(e: &Experiment) -> Result<()> {
+/// that gives the number (or the model description, for a start not
+/// given by `--start-time`).
+pub fn check_experiment(e: &Experiment, start_given: bool) -> Result<()> {
     e.check().map_err(|fault| {
         let flag = match fault.field {
+            Field::Start if start_given => "--start-time",
             Field::Start => "the default experiment's startTime",
             Field::Stop => "--stop-time",
             Field::Step => "--step",
@@ -310,6 +337,11 @@ pub struct OneFmu<'a> {
     pub experiment: Experiment,
     pub input: Option<&'a Path>,
     pub hold_inputs: bool,
+    /// Where the FMU's calls are logged, if they are.
+    pub calls: Option<&'a Arc<CallLog>>,
+    /// A state to restore in place of the initialization, and whether to
+    /// save the state at the end ([`Ended::state`]).
+    pub states: cosim::States,
 }
 
 /// The columns of a run: names (`time` first) and how each is written.
@@ -320,17 +352,19 @@ pub struct Columns {
 
 /// Load the FMU, configure and initialize it as `run` does (the engine's
 /// [`cosim::start`]), read the input table, open the recorder with `open`
-/// (only once all of that has gone well), and run the engine's loop. The
-/// run's own result comes with the recorder: an FMU's fault is in the
-/// [`Ended`], a recorder's is the error.
+/// (only once all of that has gone well; it is shown the columns and the
+/// initialized FMU), and run the engine's loop. The run's own result
+/// comes with the recorder: an FMU's fault is in the [`Ended`], a
+/// recorder's is the error.
 pub fn run_one<R: Recorder>(
     one: &OneFmu<'_>,
-    open: impl FnOnce(&Columns) -> Result<R>,
+    open: impl FnOnce(&Columns, &Fmu) -> Result<R>,
 ) -> Result<(R, Columns, cosim::Result<Ended>)> {
-    let fmu = Fmu::load_with(one.path, "instance", one.opts)?;
+    let fmu = Fmu::load_logged(one.path, "instance", one.opts, one.calls)?;
     let (parameters, origins) = parameters(&fmu, one.sets)?;
     let record = recorded(&fmu, one.outputs)?;
     let mut sys = System::of_one(fmu, one.experiment, parameters, origins, record)?;
+    sys.states = one.states.clone();
     let started = cosim::start(&mut sys)?;
     let fmu = &started.system().fmus[0];
     let inputs = one.input.map(|p| read_inputs(p, fmu)).transpose()?;
@@ -338,7 +372,7 @@ pub fn run_one<R: Recorder>(
     let prefix = format!("{}.", fmu.name);
     let names = started.columns().into_iter().map(|c| c.strip_prefix(&prefix).map_or(c.clone(), str::to_string));
     let columns = Columns { names: names.collect(), kinds: started.kinds() };
-    let mut recorder = open(&columns)?;
+    let mut recorder = open(&columns, fmu)?;
     let stimulus = inputs.as_mut().map(|i| i as &mut dyn cosim::Stimulus);
     let ended = started.run_with(&mut recorder, None, stimulus);
     Ok((recorder, columns, ended))
@@ -401,20 +435,71 @@ fn options(args: &Args) -> Result<LoadOptions> {
     Ok(LoadOptions { interface, solver, tolerance })
 }
 
+/// The rows of `simulate`: to the CSV, and into a trace for `--plot`.
+struct Rows {
+    csv: CsvSink,
+    trace: Option<Trace>,
+}
+
+impl Recorder for Rows {
+    fn row(&mut self, values: &[f64], cells: &[cosim::fmu::Cell]) -> cosim::Result<()> {
+        self.csv.row(values, cells)?;
+        match &mut self.trace {
+            Some(t) => t.row(values, cells),
+            None => Ok(()),
+        }
+    }
+    fn flush(&mut self) -> cosim::Result<()> {
+        self.csv.flush()
+    }
+}
+
+/// Flags `--check-reference` does not take: it runs the archive's own
+/// experiment, as the archive gives it.
+fn refuse_with_reference(args: &Args) -> Result<()> {
+    let extras = [
+        (args.log_fmi_calls.is_some(), "--log-fmi-calls"),
+        (args.initial_fmu_state_file.is_some(), "--initial-fmu-state-file"),
+        (args.final_fmu_state_file.is_some(), "--final-fmu-state-file"),
+        (args.plot.is_some(), "--plot"),
+        (args.start_time.is_some(), "--start-time"),
+    ];
+    match extras.iter().find(|(given, _)| *given) {
+        Some((_, flag)) => bail!("--check-reference runs the archive's own experiment: it takes no {flag}"),
+        None => Ok(()),
+    }
+}
+
 pub fn main(args: Args) -> Result<()> {
     let opts = options(&args)?;
     if args.check_reference {
+        refuse_with_reference(&args)?;
         return crate::reference::check(&args.fmu, opts, &args.set, args.check_tolerance);
     }
     // given times checked before anything is loaded
-    for (flag, t) in [("--step", args.step), ("--stop-time", args.stop_time)] {
+    for (flag, t) in [("--step", args.step), ("--stop-time", args.stop_time), ("--start-time", args.start_time)] {
         if let Some(why) = t.and_then(cosim::fmu::not_a_time) {
             bail!("{flag} {} {why}", t.unwrap_or_default());
         }
     }
     let (_, md) = cosim::fmu::open(&args.fmu)?;
-    let e = crate::reference::default_experiment(&md, opts.interface, args.stop_time, args.step, None);
-    check_experiment(&e)?;
+    let mut e = crate::reference::default_experiment(&md, opts.interface, args.stop_time, args.step, None);
+    e.start = args.start_time.unwrap_or(e.start);
+    check_experiment(&e, args.start_time.is_some())?;
+    let (initial, last) = (args.initial_fmu_state_file.as_deref(), args.final_fmu_state_file.as_deref());
+    let mut states = crate::fmu_state::Files::check(&args.fmu, &md, opts.interface, initial, last)?;
+    args.plot.as_deref().map(crate::plots::simulate::check).transpose()?;
+    crate::calls::with_calls(&args.log_fmi_calls, |calls| run(&args, opts, e, &mut states, calls))
+}
+
+/// The run of `main`, its FMU's calls logged to `calls` if given.
+fn run(
+    args: &Args,
+    opts: LoadOptions,
+    e: Experiment,
+    states: &mut crate::fmu_state::Files,
+    calls: Option<&Arc<CallLog>>,
+) -> Result<()> {
     let one = OneFmu {
         path: &args.fmu,
         opts,
@@ -423,23 +508,29 @@ pub fn main(args: Args) -> Result<()> {
         experiment: e,
         input: args.input.as_deref(),
         hold_inputs: args.hold_inputs,
+        calls,
+        states: states.engine(),
     };
     // the rows go to a partial file beside --out, moved into place at the
     // end, also after a fault (with the rows up to it); a refusal before
-    // here leaves --out as it was
-    let mut staged = None;
+    // here leaves --out as it was (and the final state's file)
+    let (mut staged, mut plotted) = (None, None);
     let name = args.out.clone().unwrap_or_else(|| PathBuf::from("standard output"));
-    let (sink, columns, ended) = run_one(&one, |c| {
+    let (rows, columns, ended) = run_one(&one, |c, fmu| {
         let s = args.out.as_deref().map(crate::staging::Staged::file).transpose()?;
+        states.stage_final()?;
         let writer: Box<dyn std::io::Write> = match &s {
             Some(s) => Box::new(s.writer()?),
             None => Box::new(std::io::stdout().lock()),
         };
         staged = s;
-        Ok(CsvSink::to_writer(&name, writer, &c.names)?.kinds(c.kinds.clone()))
+        plotted = args.plot.as_ref().map(|_| crate::plots::simulate::Plotted::choose(fmu, &c.names, &c.kinds));
+        let csv = CsvSink::to_writer(&name, writer, &c.names)?.kinds(c.kinds.clone());
+        Ok(Rows { csv, trace: plotted.as_ref().map(|_| Trace::new(c.names.clone())) })
     })?;
-    let rows = sink.rows();
-    drop(sink);
+    let Rows { csv, trace } = rows;
+    let n_rows = csv.rows();
+    drop(csv);
     if let Some(s) = staged {
         s.commit()?;
     }
@@ -447,18 +538,20 @@ pub fn main(args: Args) -> Result<()> {
     if let Some(e) = ended.error {
         return Err(e.into());
     }
+    let state_file = states.write_final(ended.state)?;
     if let Some(by) = &ended.ended_by {
         eprintln!("simulate: the FMU ended the simulation at t = {} s", by.t);
     }
     if let Some(p) = &args.out {
-        crate::outln!(
-            "wrote {} ({} rows of {} outputs, t = {} to {} s)",
-            p.display(),
-            rows,
-            columns.names.len() - 1,
-            e.start,
-            ended.t_end
-        );
+        let (outputs, t0, t1) = (columns.names.len() - 1, e.start, ended.t_end);
+        crate::outln!("wrote {} ({n_rows} rows of {outputs} outputs, t = {t0} to {t1} s)", p.display());
+    }
+    if let Some(p) = state_file {
+        crate::outln!("wrote {} (the FMU's state at t = {} s)", p.display(), ended.t_end);
+    }
+    if let (Some(path), Some(plotted), Some(trace)) = (&args.plot, plotted, trace) {
+        let p = plotted.draw(path, &trace)?;
+        crate::outln!("wrote {} and its .png", p.display());
     }
     Ok(())
 }

@@ -14,24 +14,30 @@
 //! One argument of safety for everything here: a [`Library`] is loaded
 //! only after its headers were checked (`crate::binaries`: format,
 //! architecture, every segment within the file) and after every function
-//! the chosen interface needs was found in it; each call then passes what
+//! the chosen interface needs was found in it (an optional one, the FMU
+//! state's, is looked for before each call); each call then passes what
 //! the standard's C signature asks for: the instance pointer the FMU
 //! returned, and for each array a pointer and its length taken from the
 //! same Rust slice. What the FMU does with them is the FMU's to get right.
 
 /// One standard's library: the functions of its interface by name (those
 /// every instance calls, and those of Co-Simulation and of Model
-/// Exchange), [`required`](fmi2::required) and the `Library` that loads a
-/// binary and checks that every function the chosen interface needs was
-/// found in it. One list of names per standard, written once.
+/// Exchange, and the optional ones), [`required`](fmi2::required) and the
+/// `Library` that loads a binary and checks that every function the chosen
+/// interface needs was found in it. One list of names per standard, written
+/// once.
 macro_rules! library {
     ($standard:literal, $binding:ty,
      common: [$($c:ident),* $(,)?],
      co_simulation: [$($cs:ident),* $(,)?],
-     model_exchange: [$($me:ident),* $(,)?] $(,)?) => {
+     model_exchange: [$($me:ident),* $(,)?],
+     optional: [$($o:ident),* $(,)?] $(,)?) => {
         const COMMON: &[&str] = &[$(stringify!($c)),*];
         const CO_SIMULATION: &[&str] = &[$(stringify!($cs)),*];
         const MODEL_EXCHANGE: &[&str] = &[$(stringify!($me)),*];
+        /// Functions the master calls only when asked to (the FMU state),
+        /// never required: [`Library::exports`] says whether a binary has each.
+        pub const OPTIONAL: &[&str] = &[$(stringify!($o)),*];
 
         /// The functions an instance of `kind` calls: what [`Library::load`]
         /// requires and what the binary's exports are checked for.
@@ -69,14 +75,29 @@ macro_rules! library {
                 }
                 Ok(std::sync::Arc::new(Library { binding }))
             }
+
+            /// Whether the binary exports `name`, a function of the lists.
+            pub fn exports(&self, name: &str) -> bool {
+                match name {
+                    $(stringify!($c) => self.binding.$c.is_ok(),)*
+                    $(stringify!($cs) => self.binding.$cs.is_ok(),)*
+                    $(stringify!($me) => self.binding.$me.is_ok(),)*
+                    $(stringify!($o) => self.binding.$o.is_ok(),)*
+                    _ => false,
+                }
+            }
         }
     };
 }
 
+mod calls_log;
 pub mod fmi2;
 pub mod fmi3;
+mod fmu_state;
 mod log;
 
+pub use calls_log::CallLog;
+pub use fmu_state::FmuState;
 pub use log::LogSink;
 
 use std::fmt;
@@ -158,8 +179,8 @@ pub enum Health {
 }
 
 impl Health {
-    /// The error of a call the instance may not take now, if it may not.
-    /// Inlined: a healthy instance pays one comparison.
+    /// The error of a call the instance may not take now, if it may not
+    /// (on `call!`'s slow path: a logged instance, or one not healthy).
     #[inline(always)]
     fn refuse(self, call: &'static str) -> Option<CallError> {
         if self == Health::Healthy {
@@ -190,28 +211,69 @@ impl Health {
     }
 }
 
+/// An instance's [`Health`] and whether its calls are logged, in one byte
+/// that is zero only for a healthy instance whose calls are not logged:
+/// the loop's calls test that byte alone, and everything else (a call to
+/// refuse, a call to log) takes the slow path of `call!`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Gate(u8);
+
+impl Gate {
+    const FAILED: u8 = 1;
+    const DEAD: u8 = 2;
+    const LOGGED: u8 = 4;
+
+    /// A healthy instance's, its calls logged or not.
+    pub(crate) fn new(logged: bool) -> Gate {
+        Gate(if logged { Self::LOGGED } else { 0 })
+    }
+
+    /// Healthy and not logged: the call goes straight to the FMU.
+    #[inline(always)]
+    pub(crate) fn fast(self) -> bool {
+        self.0 == 0
+    }
+
+    pub(crate) fn health(self) -> Health {
+        match self.0 & (Self::FAILED | Self::DEAD) {
+            0 => Health::Healthy,
+            Self::FAILED => Health::Failed,
+            _ => Health::Dead,
+        }
+    }
+
+    pub(crate) fn set(&mut self, health: Health) {
+        let bits = match health {
+            Health::Healthy => 0,
+            Health::Failed => Self::FAILED,
+            Health::Dead => Self::DEAD,
+        };
+        self.0 = (self.0 & Self::LOGGED) | bits;
+    }
+}
+
 /// OK and Warning go on (a warning was logged); anything else is an error
 /// with what the instance logged, and Error or Fatal also changes what
 /// the instance may take next ([`Health`]). Inlined into every call, the
 /// error built out of line: the loop's calls pay one comparison each.
 #[inline(always)]
-fn check(call: &'static str, status: u32, sink: &LogSink, health: &mut Health) -> CallResult {
+fn check(call: &'static str, status: u32, sink: &LogSink, gate: &mut Gate) -> CallResult {
     if status <= 1 {
         Ok(())
     } else {
-        Err(failed(call, status, sink, health))
+        Err(failed(call, status, sink, gate))
     }
 }
 
 #[cold]
 #[inline(never)]
-fn failed(call: &'static str, status: u32, sink: &LogSink, health: &mut Health) -> CallError {
+fn failed(call: &'static str, status: u32, sink: &LogSink, gate: &mut Gate) -> CallError {
     let status = Status::from_number(status);
     match status {
         Status::Ok | Status::Warning | Status::Discard => {}
         // (a Dead instance makes no call: refused before it)
-        Status::Error | Status::Pending => *health = Health::Failed,
-        Status::Fatal | Status::Unknown(_) => *health = Health::Dead,
+        Status::Error | Status::Pending => gate.set(Health::Failed),
+        Status::Fatal | Status::Unknown(_) => gate.set(Health::Dead),
     }
     CallError { call, status, reason: sink.take_errors() }
 }
@@ -275,4 +337,29 @@ unsafe fn copied(p: *const std::os::raw::c_char) -> String {
     }
     // SAFETY: as the caller guarantees, a valid C string.
     unsafe { std::ffi::CStr::from_ptr(p) }.to_string_lossy().into_owned()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Gate, Health};
+
+    #[test]
+    fn the_gate_is_open_only_for_a_healthy_unlogged_instance_and_keeps_the_log_bit() {
+        assert!(Gate::new(false).fast());
+        let mut logged = Gate::new(true);
+        assert!(!logged.fast());
+        assert_eq!(logged.health(), Health::Healthy);
+        for h in [Health::Failed, Health::Dead, Health::Healthy] {
+            logged.set(h);
+            assert_eq!(logged.health(), h);
+            assert!(!logged.fast(), "{h:?}: still logged");
+        }
+        let mut plain = Gate::new(false);
+        plain.set(Health::Failed);
+        assert!(!plain.fast());
+        plain.set(Health::Dead);
+        assert_eq!(plain.health(), Health::Dead);
+        plain.set(Health::Healthy);
+        assert!(plain.fast(), "healthy again after a reset");
+    }
 }
