@@ -80,57 +80,7 @@ impl States {
     }
 }
 
-/// The experiment a run takes: start, stop and communication step (s).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Experiment {
-    pub start: f64,
-    pub stop: f64,
-    pub step: f64,
-}
-
-/// The number of an [`Experiment`] at fault.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Field {
-    Start,
-    Stop,
-    Step,
-}
-
-/// Why an experiment cannot be run: which number, its value, and why.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{value} {why}")]
-pub struct ExperimentFault {
-    pub field: Field,
-    pub value: f64,
-    pub why: String,
-}
-
-impl Experiment {
-    /// The one check of an experiment, whoever gives it (a system file and
-    /// `run`'s flags, `simulate`'s flags and the model description, a
-    /// campaign): finite times, a run that ends after it starts, a
-    /// positive step no longer than the run.
-    pub fn check(&self) -> std::result::Result<(), ExperimentFault> {
-        let fault = |field, value, why: String| Err(ExperimentFault { field, value, why });
-        for (field, t) in [(Field::Start, self.start), (Field::Stop, self.stop), (Field::Step, self.step)] {
-            if let Some(why) = system_format::not_a_time(t) {
-                return fault(field, t, why);
-            }
-        }
-        if self.step <= 0.0 {
-            return fault(Field::Step, self.step, "must be > 0 (the communication step, in seconds)".into());
-        }
-        if self.stop <= self.start {
-            return fault(Field::Stop, self.stop, format!("must be > {} (the start time, in seconds)", self.start));
-        }
-        if self.step > self.stop - self.start {
-            let why =
-                format!("is longer than the run ({} s to {} s): not one step would be taken", self.start, self.stop);
-            return fault(Field::Step, self.step, why);
-        }
-        Ok(())
-    }
-}
+pub use system_format::experiment::{Experiment, ExperimentFault, Field};
 
 /// Inputs set at a time of the run (`[[event]]` of the system file).
 #[derive(Debug, Clone)]

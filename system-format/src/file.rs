@@ -4,6 +4,7 @@
 //! [`not_a_time`]), so that [`crate::resolve`] reads this module and not
 //! the other way round.
 
+use crate::experiment::{self, Field};
 use crate::source::{Error, Location, Source};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -155,21 +156,22 @@ impl SystemFile {
         Ok((file, text))
     }
 
-    /// The experiment's numbers, checked: `(start_time, stop_time, step)`.
+    /// The experiment's numbers, checked ([`experiment::Experiment::check`], the fault
+    /// at its key's place): `(start_time, stop_time, step)`.
     pub fn times(&self, src: &Source) -> Result<(f64, f64, f64), Error> {
         let ex = &self.experiment;
-        let (stop, step) = (*ex.stop_time.get_ref(), *ex.step.get_ref());
-        if let Some(why) = not_a_time(step) {
-            return src.err(ex.step.span(), format!("step = {step} {why}"));
+        let e =
+            experiment::Experiment { start: ex.start_time, stop: *ex.stop_time.get_ref(), step: *ex.step.get_ref() };
+        if let Err(fault) = e.check() {
+            let span = match fault.field {
+                Field::Step => ex.step.span(),
+                // start_time has no span of its own (it may be left out):
+                // a start after the stop is the stop's fault
+                Field::Start | Field::Stop => ex.stop_time.span(),
+            };
+            return src.err(span, format!("{} = {fault}", fault.field.key()));
         }
-        if step <= 0.0 {
-            return src.err(ex.step.span(), format!("step = {step} must be > 0"));
-        }
-        #[allow(clippy::neg_cmp_op_on_partial_ord)] // a NaN stop_time must fail too
-        if !(stop > ex.start_time) {
-            return src.err(ex.stop_time.span(), "stop_time must be after start_time");
-        }
-        Ok((ex.start_time, stop, step))
+        Ok((e.start, e.stop, e.step))
     }
 
     /// The instances in order, their options checked.

@@ -7,6 +7,7 @@
 //! * [`file`]: the file as serde reads it, every value with its span, and
 //!   the types of its own values (an instance's `Interface` and `Solver`,
 //!   what makes a time: [`not_a_time`]);
+//! * [`experiment`]: start, stop and step, and their one check;
 //! * [`resolve`]: names checked against each instance's variables, the one
 //!   `connect_by_name` rule, parameter values typed — the
 //!   [`Resolved`](resolve::Resolved) system that the engine runs and that
@@ -17,11 +18,13 @@
 //! The crate knows no FMU loader and no model: a caller gives the variables
 //! of each instance through [`resolve::Var`].
 
+pub mod experiment;
 pub mod file;
 pub mod resolve;
 pub mod source;
 pub mod values;
 
+pub use experiment::{Experiment, ExperimentFault, Field};
 pub use file::{not_a_time, InstanceSpec, Interface, Solver, SystemFile};
 pub use resolve::{
     did_you_mean, is_due, nearest, resolve, resolve_with, settable, Event, Model, Overrides, Port, Resolved, Var,

@@ -3,7 +3,8 @@
 //! writes it as SSP and OSP files). Every refusal names the place in the
 //! file.
 
-use crate::file::{not_a_time, ByName, SystemFile};
+use crate::experiment::{Experiment, Field};
+use crate::file::{ByName, SystemFile};
 use crate::source::{Error, Source, Unresolved};
 pub use crate::values::{value_for, value_from_text, Causality, Value, VarType};
 use std::path::PathBuf;
@@ -189,30 +190,28 @@ pub fn resolve_with<V: Var>(
     overrides: &Overrides,
 ) -> Result<Resolved, Error> {
     let mut r = resolve_file(file, src, models)?;
-    if let Some(stop) = overrides.stop_time {
-        if let Some(message) = not_a_time(stop) {
-            return Err(Error::Argument { argument: format!("--stop-time {stop}"), message });
-        }
-        if stop <= r.start_time {
-            let message = format!("stop_time must be after start_time ({} s)", r.start_time);
-            return Err(Error::Argument { argument: format!("--stop-time {stop}"), message });
-        }
-        r.stop_time = stop;
+    let e = Experiment {
+        start: r.start_time,
+        stop: overrides.stop_time.unwrap_or(r.stop_time),
+        step: overrides.step.unwrap_or(r.step),
+    };
+    // the one check of the experiment; a fault is the flag's that gave the
+    // number (the file's own numbers were checked as it was read)
+    if let Err(fault) = e.check() {
+        let (argument, message) = match fault.field {
+            Field::Step if overrides.step.is_some() => (format!("--step {}", e.step), fault.why),
+            // the file's step, longer than the run the flag leaves
+            Field::Step => (
+                format!("--stop-time {}", e.stop),
+                format!("leaves a run ({} s to {} s) shorter than the file's step = {} s", e.start, e.stop, e.step),
+            ),
+            Field::Stop | Field::Start => (format!("--stop-time {}", e.stop), fault.why),
+        };
+        return Err(Error::Argument { argument, message });
     }
+    r.stop_time = e.stop;
     if let Some(step) = overrides.step {
         let fail = |message: String| Error::Argument { argument: format!("--step {step}"), message };
-        if let Some(message) = not_a_time(step) {
-            return Err(fail(message));
-        }
-        if step <= 0.0 {
-            return Err(fail("must be > 0 (the communication step, in seconds)".into()));
-        }
-        if step > r.stop_time - r.start_time {
-            return Err(fail(format!(
-                "is longer than the run ({} s to {} s): not one step would be taken",
-                r.start_time, r.stop_time
-            )));
-        }
         r.step = step;
         if let Some(i) = &file.output.interval {
             let interval = *i.get_ref();
