@@ -90,6 +90,53 @@ macro_rules! library {
     };
 }
 
+/// Call `f` of the instance's library with the instance first, and check
+/// its status. The instance's [`Gate`] is one byte, zero only when the
+/// instance is healthy and its calls are not logged: the loop's calls test
+/// that byte alone. Any other call takes the slow path: a call the
+/// instance's [`Health`] does not allow is refused without reaching the
+/// FMU, and a logged call is logged with the format and arguments after
+/// `;`. Each argument is copied there (`{ arg }`: pass `&*slice` for a
+/// mutable one), so that the log takes no address on the fast path.
+///
+/// `f` must be a function the standard's `Library::load` required, or an
+/// optional one the caller found first (`Library::exports`). One macro for
+/// both standards: the instance types of [`fmi2`] and [`fmi3`] have the
+/// same fields (`lib`, `c`, `sink`, `gate`, `calls`).
+macro_rules! call {
+    ($self:ident, $f:ident($($arg:expr),* $(,)?)) => {
+        call!($self, $f($($arg),*); "")
+    };
+    ($self:ident, $f:ident($($arg:expr),* $(,)?); $fmt:literal $(, $a:expr)* $(,)?) => {{
+        // SAFETY: the function was found at load (a required one, or an
+        // optional one the caller looked for), so the binding holds it.
+        let f = unsafe { $self.lib.binding.$f.as_ref().unwrap_unchecked() };
+        if $self.gate.fast() {
+            // SAFETY: the module's argument: the instance pointer this
+            // library returned, arguments as the signature asks (each
+            // array's pointer and length from one slice).
+            let status = unsafe { f($self.c, $($arg),*) };
+            #[allow(clippy::unnecessary_cast)] // u32 already on some targets
+            let status = status as u32;
+            check(stringify!($f), status, &$self.sink, &mut $self.gate)
+        } else {
+            match $self.gate.health().refuse(stringify!($f)) {
+                Some(refused) => Err(refused),
+                None => {
+                    // SAFETY: as on the fast path.
+                    let status = unsafe { f($self.c, $($arg),*) };
+                    #[allow(clippy::unnecessary_cast)] // u32 already on some targets
+                    let status = status as u32;
+                    if let Some(calls) = &$self.calls {
+                        calls.call(stringify!($f), format_args!($fmt $(, { $a })*), status);
+                    }
+                    check(stringify!($f), status, &$self.sink, &mut $self.gate)
+                }
+            }
+        }
+    }};
+}
+
 mod calls_log;
 pub mod fmi2;
 pub mod fmi3;
