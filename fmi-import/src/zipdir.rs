@@ -9,7 +9,7 @@
 //! to refuse, so that it refuses nothing the zip crate would read, but
 //! for a count, a size or a repeated name beyond the limits below.
 
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::io::{Read, Seek, SeekFrom};
 
 /// The most entries an archive may have.
@@ -28,7 +28,7 @@ pub enum DirectoryFault {
     Size(u64),
     #[error("an entry name of {0} bytes, more than the master's limit {MAX_ENTRY_NAME_BYTES}")]
     Name(usize),
-    #[error("two entries are named `{0}`")]
+    #[error("two entries are named `{0}`, with different contents")]
     Repeated(String),
 }
 
@@ -78,9 +78,13 @@ fn end_records<R: Read + Seek>(r: &mut R) -> Option<(u64, u64, u64)> {
 }
 
 /// Look at the directory of `r`: its declared entries and size within the
-/// limits, each name within its limit and given once. `Ok(None)` when the
+/// limits, each name within its limit and given once, or again only as a
+/// copy: the same CRC-32 and sizes (some zip writers, e.g. the one the
+/// Reference FMUs' build uses for `Roberts.fmu`, repeat a folder's
+/// entries; fmpy and fmusim read such an archive, and so does the master,
+/// whose one zip reader keeps one of the copies). `Ok(None)` when the
 /// directory cannot be followed (the zip crate will say why); else the
-/// number of entries it holds.
+/// number of distinct names, what the zip crate counts.
 pub fn check<R: Read + Seek>(r: &mut R) -> Result<Option<u64>, DirectoryFault> {
     let Some((entries, size, end)) = end_records(r) else { return Ok(None) };
     if entries > MAX_ENTRIES {
@@ -92,7 +96,8 @@ pub fn check<R: Read + Seek>(r: &mut R) -> Result<Option<u64>, DirectoryFault> {
     // the directory ends where the end records start (data prepended to
     // the archive moves both)
     let Some(directory) = end.checked_sub(size).and_then(|start| read_at(r, start, size)) else { return Ok(None) };
-    let mut names: HashSet<&[u8]> = HashSet::new();
+    // each name with its CRC-32, compressed and uncompressed size
+    let mut names: HashMap<&[u8], &[u8]> = HashMap::new();
     let mut at = 0usize;
     let mut count = 0u64;
     while at < directory.len() {
@@ -108,14 +113,16 @@ pub fn check<R: Read + Seek>(r: &mut R) -> Result<Option<u64>, DirectoryFault> {
         if name > MAX_ENTRY_NAME_BYTES {
             return Err(DirectoryFault::Name(name));
         }
-        let Some(raw) = directory.get(at + 46..at + 46 + name) else { return Ok(None) };
-        if !names.insert(raw) {
+        let (Some(raw), Some(sums)) = (directory.get(at + 46..at + 46 + name), directory.get(at + 16..at + 28)) else {
+            return Ok(None);
+        };
+        if names.insert(raw, sums).is_some_and(|first| first != sums) {
             return Err(DirectoryFault::Repeated(String::from_utf8_lossy(raw).into_owned()));
         }
         at += 46 + name + extra as usize + comment as usize;
         count += 1;
     }
-    Ok((count == entries).then_some(count))
+    Ok((count == entries).then_some(names.len() as u64))
 }
 
 #[cfg(test)]
@@ -124,10 +131,15 @@ mod tests {
     use std::io::{Cursor, Write};
 
     fn zip_of(names: &[&str]) -> Vec<u8> {
+        let entries: Vec<(&str, &[u8])> = names.iter().map(|n| (*n, &b"x"[..])).collect();
+        zip_of_contents(&entries)
+    }
+
+    fn zip_of_contents(entries: &[(&str, &[u8])]) -> Vec<u8> {
         let mut w = zip::ZipWriter::new(Cursor::new(Vec::new()));
-        for n in names {
+        for (n, bytes) in entries {
             w.start_file(*n, zip::write::SimpleFileOptions::default()).unwrap();
-            w.write_all(b"x").unwrap();
+            w.write_all(bytes).unwrap();
         }
         w.finish().unwrap().into_inner()
     }
@@ -149,6 +161,10 @@ mod tests {
         assert_eq!(check(&mut Cursor::new(&bytes)), Ok(Some(3)));
         // the writer refuses a repeated name: rename an entry in place
         let twice = replaced(&bytes, b"other.txt", b"first.txt");
+        // the same bytes under the name: a copy, counted once
+        assert_eq!(check(&mut Cursor::new(&twice)), Ok(Some(2)));
+        let other = zip_of_contents(&[("first.txt", b"x"), ("b/c", b"x"), ("other.txt", b"y")]);
+        let twice = replaced(&other, b"other.txt", b"first.txt");
         assert_eq!(check(&mut Cursor::new(&twice)), Err(DirectoryFault::Repeated("first.txt".into())));
         // which the zip crate reads as two entries, not three
         assert_eq!(zip::ZipArchive::new(Cursor::new(&twice)).unwrap().len(), 2);
